@@ -1,0 +1,51 @@
+"""The ``hardpoint`` command line: parse arguments, call the library, write files.
+
+Each sub-command lives in its own module of this package and exposes
+``add_parser(subparsers)``, which registers the sub-command and sets ``func`` to a
+``run(args) -> int`` function. Every :class:`~hardpoint.errors.HardpointError` becomes a
+one-line message on stderr and exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from hardpoint import __version__
+from hardpoint.errors import HardpointError
+
+COMMANDS: tuple[str, ...] = ("presets",)
+"""Sub-command modules of :mod:`hardpoint.cli`, in the order ``--help`` lists them."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the argument parser with every sub-command registered."""
+    parser = argparse.ArgumentParser(
+        prog="hardpoint",
+        description="Double-wishbone corner kinematics, tyre wear work and hardpoint optimisation.",
+    )
+    parser.add_argument("--version", action="version", version=f"hardpoint {__version__}")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in COMMANDS:
+        importlib.import_module(f"hardpoint.cli.{name}").add_parser(subparsers)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except HardpointError as exc:
+        print(f"hardpoint {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"hardpoint {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

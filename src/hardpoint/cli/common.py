@@ -1,0 +1,64 @@
+"""Arguments and helpers shared by the sub-commands."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from hardpoint.corner import Corner
+from hardpoint.corner_file import PRESETS, load, load_preset
+from hardpoint.errors import InputError
+
+DEFAULT_TRAVEL = "-120:120:241"
+
+
+def add_corner_args(parser: argparse.ArgumentParser, *, required: bool = True) -> None:
+    """Add ``FILE`` and ``--preset NAME`` (exactly one of them)."""
+    parser.add_argument("file", nargs="?", metavar="FILE", help="corner file (TOML)")
+    parser.add_argument("--preset", metavar="NAME",
+                        help=f"built-in corner instead of FILE: {', '.join(PRESETS)}")
+    parser.set_defaults(_corner_required=required)
+
+
+def corner_from_args(args: argparse.Namespace) -> Corner:
+    """Load the corner named by ``FILE`` or ``--preset``."""
+    if args.file and args.preset:
+        raise InputError("command line", "FILE/--preset", f"{args.file} / {args.preset}",
+                         "give a corner file or a preset, not both")
+    if args.preset:
+        return load_preset(args.preset)
+    if args.file:
+        return load(args.file)
+    raise InputError("command line", "FILE", None,
+                     f"give a corner file or --preset NAME ({', '.join(PRESETS)})")
+
+
+def add_out_arg(parser: argparse.ArgumentParser, default: str) -> None:
+    """Add ``--out DIR``."""
+    parser.add_argument("--out", metavar="DIR", type=Path, default=Path(default),
+                        help=f"output folder (default: {default})")
+
+
+def add_travel_arg(parser: argparse.ArgumentParser) -> None:
+    """Add ``--travel MIN:MAX:N`` (mm, mm, count)."""
+    parser.add_argument("--travel", metavar="MIN:MAX:N", default=DEFAULT_TRAVEL,
+                        help=f"wheel travel in mm, jounce positive (default {DEFAULT_TRAVEL})")
+
+
+def parse_travel(spec: str, source: str = "--travel") -> np.ndarray:
+    """Parse ``"MIN:MAX:N"`` into ``np.linspace(MIN, MAX, N)`` (mm)."""
+    parts = spec.split(":")
+    try:
+        if len(parts) != 3:
+            raise ValueError
+        lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
+        raise InputError("command line", source, spec, "expected MIN:MAX:N, e.g. -120:120:241") from None
+    if not (np.isfinite(lo) and np.isfinite(hi)) or lo >= hi or n < 2:
+        raise InputError("command line", source, spec, "need finite MIN < MAX and N >= 2")
+    if not lo <= 0.0 <= hi:
+        raise InputError("command line", source, spec,
+                         "the stroke must contain the design position (0 mm)")
+    return np.linspace(lo, hi, n)

@@ -1,0 +1,213 @@
+"""One suspension corner: hardpoints, wheel, vehicle and tyre data (frozen values).
+
+Frame, units and signs (the one definition, used everywhere in hardpoint)
+-----------------------------------------------------------------------
+* Vehicle frame as in Adams/Car: **x rearward, y to the right, z up**.
+* A corner file describes the **left** corner (y < 0); the right corner is its mirror
+  image (y -> -y), see :meth:`Corner.mirrored`.
+* Lengths in mm and angles in degrees at every boundary; forces in N, masses in kg,
+  stiffness in N/mm or N/m as the field name says, gravity in m/s^2.
+* Wheel travel is the vertical displacement of the wheel centre from the design
+  position, positive in jounce (wheel up towards the body).
+* Camber positive = top of the wheel leans outboard. Toe positive = toe-in. Caster
+  positive = top of the steering axis rearward. KPI positive = top of the steering axis
+  inboard. The steering axis runs from the lower to the upper ball joint. The angle
+  definitions live in :mod:`hardpoint.alignment`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from hardpoint.names import AXES, POINT_INDEX, POINTS, variable_index
+
+FloatArray = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Wheel:
+    """Wheel geometry and the static alignment that fixes the spin axis in the knuckle.
+
+    Attributes
+    ----------
+    unloaded_radius_mm : float
+        Free radius of the wheel, mm.
+    loaded_radius_mm : float
+        Wheel-centre height above the ground under the static load, mm. The ground and
+        the contact point used by scrub, trail and roll centre sit this far below the
+        wheel centre.
+    static_camber_deg, static_toe_deg : float
+        Camber and toe at the design position, deg (camber + = top outboard, toe + = in).
+    """
+
+    unloaded_radius_mm: float = 300.0
+    loaded_radius_mm: float = 300.0
+    static_camber_deg: float = 0.0
+    static_toe_deg: float = 0.0
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Vehicle data of one corner's axle, SI units as named.
+
+    Attributes
+    ----------
+    gravity_m_s2 : float
+        Gravitational acceleration, m/s^2 (1.62 on the Moon).
+    curb_mass_kg : float
+        Whole-vehicle mass carried by ``wheel_count`` wheels, kg.
+    wheel_count : int
+        Number of wheels sharing ``curb_mass_kg``.
+    track_mm : float
+        Track width, mm.
+    spring_stiffness_n_per_mm, damper_n_s_per_m : float
+        Suspension spring rate along the spring axis, N/mm; damper coefficient, N s/m.
+    motor_mass_kg : float
+        In-wheel motor mass, kg (part of the unsprung mass).
+    unsprung_mass_kg : float
+        Unsprung mass of the corner (motor, wheel, knuckle, share of the arms), kg.
+    """
+
+    gravity_m_s2: float = 9.80665
+    curb_mass_kg: float = 1000.0
+    wheel_count: int = 4
+    track_mm: float = 1500.0
+    spring_stiffness_n_per_mm: float = 30.0
+    damper_n_s_per_m: float = 2000.0
+    motor_mass_kg: float = 0.0
+    unsprung_mass_kg: float = 40.0
+
+    @property
+    def corner_load_n(self) -> float:
+        """Static vertical wheel load Fz = m g / n, N."""
+        return self.curb_mass_kg * self.gravity_m_s2 / self.wheel_count
+
+    @property
+    def sprung_mass_kg(self) -> float:
+        """Sprung mass carried by this corner's spring, kg."""
+        return self.curb_mass_kg / self.wheel_count - self.unsprung_mass_kg
+
+
+@dataclass(frozen=True)
+class Tyre:
+    """Tyre (or mesh wheel) data for the brush model; see ``specs/tire-brush.md``.
+
+    At most one of ``tread_stiffness_n_per_m2``, ``cornering_stiffness_n_per_rad`` and
+    ``lateral_stiffness_n_per_m`` is given; with none, the isotropic-mesh assumption
+    ``k_y = k_r`` applies. ``None`` means "use the spec's default".
+
+    Attributes
+    ----------
+    radial_stiffness_n_per_m : float
+        Radial (vertical) stiffness of the wheel, N/m.
+    friction_coefficient : float
+        Tyre-ground friction coefficient, -.
+    contact_half_length_mm : float or None
+        Measured contact half-length a, mm; default: the chord of the deflected wheel.
+    tread_stiffness_n_per_m2, cornering_stiffness_n_per_rad, lateral_stiffness_n_per_m : float or None
+        Ways of giving the brush tread stiffness c_py.
+    camber_slip_ratio : float or None
+        k_gamma, the slip angle equivalent to one unit of camber; default a / (3 R).
+    damping_n_s_per_m : float
+        Radial tyre damping, N s/m (drive simulation).
+    hub_elastic_modulus_mpa, hub_poisson_ratio, hub_density_kg_m3 : float
+        Wheel hub material (recorded with the corner; not used by the brush model).
+    """
+
+    radial_stiffness_n_per_m: float = 200_000.0
+    friction_coefficient: float = 1.0
+    contact_half_length_mm: float | None = None
+    tread_stiffness_n_per_m2: float | None = None
+    cornering_stiffness_n_per_rad: float | None = None
+    lateral_stiffness_n_per_m: float | None = None
+    camber_slip_ratio: float | None = None
+    damping_n_s_per_m: float = 0.0
+    hub_elastic_modulus_mpa: float | None = None
+    hub_poisson_ratio: float | None = None
+    hub_density_kg_m3: float | None = None
+
+
+def _readonly(array: npt.ArrayLike) -> FloatArray:
+    out = np.array(array, dtype=np.float64)
+    out.setflags(write=False)
+    return out
+
+
+@dataclass(frozen=True)
+class Corner:
+    """A double-wishbone corner (left side) with its wheel, vehicle and tyre data.
+
+    Attributes
+    ----------
+    points : ndarray, shape (11, 3)
+        Hardpoints in mm, rows in the order of :data:`hardpoint.names.POINTS`, read-only.
+    wheel, vehicle, tyre : Wheel, Vehicle, Tyre
+    name : str
+        A label for tables and reports.
+    side : {"left", "right"}
+        ``"left"`` for every file; ``"right"`` only for :meth:`mirrored` corners.
+    """
+
+    points: FloatArray
+    wheel: Wheel = field(default_factory=Wheel)
+    vehicle: Vehicle = field(default_factory=Vehicle)
+    tyre: Tyre = field(default_factory=Tyre)
+    name: str = "corner"
+    side: str = "left"
+
+    def __post_init__(self) -> None:
+        pts = _readonly(self.points)
+        if pts.shape != (len(POINTS), 3):
+            raise ValueError(f"points must have shape ({len(POINTS)}, 3), got {pts.shape}")
+        object.__setattr__(self, "points", pts)
+
+    def point(self, name: str) -> FloatArray:
+        """Return the coordinates (3,) in mm of the hardpoint ``name``."""
+        return self.points[POINT_INDEX[name]]
+
+    def coordinate(self, variable: str) -> float:
+        """Return one coordinate ``"<point>.<axis>"`` in mm."""
+        row, col = variable_index(variable)
+        return float(self.points[row, col])
+
+    def point_dict(self) -> dict[str, tuple[float, float, float]]:
+        """Return the hardpoints as ``{name: (x, y, z)}`` in mm."""
+        return {n: (float(p[0]), float(p[1]), float(p[2])) for n, p in zip(POINTS, self.points)}
+
+    def with_points(self, points: npt.ArrayLike, name: str | None = None) -> Corner:
+        """Return a copy with other hardpoints (shape (11, 3), mm)."""
+        return dataclasses.replace(self, points=points, name=self.name if name is None else name)
+
+    def moved(self, changes_mm: Mapping[str, float], name: str | None = None) -> Corner:
+        """Return a copy with coordinates set to new values.
+
+        Parameters
+        ----------
+        changes_mm : mapping of str to float
+            New absolute coordinates, ``{"lca_outer.z": 128.8, ...}``, mm.
+        """
+        pts = np.array(self.points)
+        for variable, value in changes_mm.items():
+            row, col = variable_index(variable)
+            pts[row, col] = value
+        return self.with_points(pts, name)
+
+    def mirrored(self) -> Corner:
+        """Return the mirror image in the x-z plane (y -> -y): the right-hand corner."""
+        pts = np.array(self.points)
+        pts[:, 1] *= -1.0
+        side = "right" if self.side == "left" else "left"
+        return dataclasses.replace(self, points=pts, side=side)
+
+    @property
+    def side_sign(self) -> float:
+        """+1 for a left corner (outboard is -y), -1 for a right corner."""
+        return 1.0 if self.side == "left" else -1.0
+
+
+__all__ = ["AXES", "POINTS", "Corner", "Tyre", "Vehicle", "Wheel"]
