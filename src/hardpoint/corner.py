@@ -109,8 +109,12 @@ class Tyre:
         Tyre-ground friction coefficient, -.
     contact_half_length_mm : float or None
         Measured contact half-length a, mm; default: the chord of the deflected wheel.
-    tread_stiffness_n_per_m2, cornering_stiffness_n_per_rad, lateral_stiffness_n_per_m : float or None
-        Ways of giving the brush tread stiffness c_py.
+    tread_stiffness_n_per_m2 : float or None
+        Brush tread stiffness c_py, N/m^2.
+    cornering_stiffness_n_per_rad : float or None
+        Cornering stiffness C_F_alpha, N/rad; gives c_py = C_F_alpha / (2 a^2).
+    lateral_stiffness_n_per_m : float or None
+        Lateral wheel stiffness k_y, N/m; gives c_py = k_y / (2 a).
     camber_slip_ratio : float or None
         k_gamma, the slip angle equivalent to one unit of camber; default a / (3 R).
     damping_n_s_per_m : float
@@ -177,7 +181,10 @@ class Corner:
 
     def point_dict(self) -> dict[str, tuple[float, float, float]]:
         """Return the hardpoints as ``{name: (x, y, z)}`` in mm."""
-        return {n: (float(p[0]), float(p[1]), float(p[2])) for n, p in zip(POINTS, self.points)}
+        return {
+            n: (float(p[0]), float(p[1]), float(p[2]))
+            for n, p in zip(POINTS, self.points, strict=True)
+        }
 
     def with_points(self, points: npt.ArrayLike, name: str | None = None) -> Corner:
         """Return a copy with other hardpoints (shape (11, 3), mm)."""

@@ -161,8 +161,8 @@ def parse(data: dict[str, Any], source: str = "<corner>") -> Corner:
     """Build a :class:`Corner` from the parsed TOML ``data``; ``source`` names it in errors."""
     for key, value in data.items():
         if key not in TOP_KEYS:
-            raise InputError(source, key, value,
-                             f"unknown key{_suggest(key, TOP_KEYS)} (expected: {', '.join(TOP_KEYS)})")
+            raise InputError(source, key, value, f"unknown key{_suggest(key, TOP_KEYS)} "
+                             f"(expected: {', '.join(TOP_KEYS)})")
     for key, expected in (("template", TEMPLATE), ("frame", FRAME), ("units", UNITS)):
         value = data.get(key, expected)
         if value != expected:
@@ -249,8 +249,9 @@ def dumps(corner: Corner, comment: str | None = None) -> str:
         "[points]  # [x, y, z], mm",
     ]
     width = max(len(n) for n in POINTS)
-    for name, p in zip(POINTS, corner.points):
-        lines.append(f"{name:<{width}} = [{p[0]!r}, {p[1]!r}, {p[2]!r}]")
+    for name, p in zip(POINTS, corner.points, strict=True):
+        x, y, z = (float(c) for c in p)
+        lines.append(f"{name:<{width}} = [{x!r}, {y!r}, {z!r}]")
     for section, obj in (("wheel", corner.wheel), ("vehicle", corner.vehicle),
                          ("tyre", corner.tyre)):
         lines += ["", f"[{section}]"]

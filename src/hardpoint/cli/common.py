@@ -55,7 +55,8 @@ def parse_travel(spec: str, source: str = "--travel") -> np.ndarray:
             raise ValueError
         lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
     except ValueError:
-        raise InputError("command line", source, spec, "expected MIN:MAX:N, e.g. -120:120:241") from None
+        raise InputError("command line", source, spec,
+                         "expected MIN:MAX:N, e.g. -120:120:241") from None
     if not (np.isfinite(lo) and np.isfinite(hi)) or lo >= hi or n < 2:
         raise InputError("command line", source, spec, "need finite MIN < MAX and N >= 2")
     if not lo <= 0.0 <= hi:
