@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from hardpoint import __version__
 from hardpoint.errors import HardpointError
 
-COMMANDS: tuple[str, ...] = ("presets",)
+COMMANDS: tuple[str, ...] = ("presets", "sweep")
 """Sub-command modules of :mod:`hardpoint.cli`, in the order ``--help`` lists them."""
 
 
