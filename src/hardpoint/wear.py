@@ -244,8 +244,9 @@ class SweepWear:
         out.update(self.summary.to_dict())
         out["travel"] = {"min_mm": float(self.travel_mm[0]), "max_mm": float(self.travel_mm[-1]),
                          "n": int(self.travel_mm.size)}
-        out["tyre"] = _jsonable_dict(self.tyre.to_dict())
-        out["assumptions"] = list(self.tyre.assumptions)
+        tyre = _jsonable_dict(self.tyre.to_dict())
+        out["assumptions"] = tyre.pop("assumptions")
+        out["tyre"] = tyre
         if points:
             cols = {name: getattr(self, name) for name in CSV_COLUMNS}
             if self.load_n is not None:
