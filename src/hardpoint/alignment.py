@@ -56,7 +56,7 @@ def contact_point(wheel_center: FloatArray, spin_axis: FloatArray,
     It lies ``loaded_radius_mm`` from the wheel centre in the wheel plane, straight
     "down" within that plane (the unit vector of -z minus its component along the spin axis).
     """
-    down = -spin_axis[..., 2:3] * spin_axis
+    down = spin_axis[..., 2:3] * spin_axis
     down[..., 2] -= 1.0
     down /= np.linalg.norm(down, axis=-1, keepdims=True)
     return wheel_center + loaded_radius_mm * down

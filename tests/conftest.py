@@ -1,0 +1,43 @@
+"""Shared corners for the tests."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hardpoint.corner import Corner, Wheel
+from hardpoint.corner_file import load_preset
+from hardpoint.names import POINTS
+
+PARALLELOGRAM_POINTS = {
+    # equal, parallel arms with pivot axes along x; the tie rod parallel and of equal length,
+    # so the knuckle translates without turning: camber and toe stay at their static values
+    "uca_front": (0.0, -200.0, 400.0),
+    "uca_rear": (400.0, -200.0, 400.0),
+    "uca_outer": (200.0, -600.0, 400.0),
+    "lca_front": (0.0, -200.0, 100.0),
+    "lca_rear": (400.0, -200.0, 100.0),
+    "lca_outer": (200.0, -600.0, 100.0),
+    "tierod_inner": (300.0, -200.0, 250.0),
+    "tierod_outer": (300.0, -600.0, 250.0),
+    "top_mount": (200.0, -300.0, 550.0),
+    "lwr_strut_mount": (200.0, -450.0, 100.0),
+    "wheel_center": (200.0, -700.0, 250.0),
+}
+ARM_LENGTH_MM = 400.0
+
+
+def parallelogram_corner(camber_deg: float = 0.0, toe_deg: float = 0.0) -> Corner:
+    """The parallel, equal-arm corner (see PARALLELOGRAM_POINTS)."""
+    pts = np.array([PARALLELOGRAM_POINTS[n] for n in POINTS])
+    return Corner(points=pts, wheel=Wheel(300.0, 280.0, camber_deg, toe_deg), name="parallelogram")
+
+
+@pytest.fixture(scope="session")
+def rover() -> Corner:
+    return load_preset("lunar-rover")
+
+
+@pytest.fixture(scope="session")
+def rover_opt() -> Corner:
+    return load_preset("lunar-rover-published-opt")
