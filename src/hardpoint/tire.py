@@ -52,6 +52,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
 from typing import TYPE_CHECKING, Literal
 
@@ -569,7 +570,7 @@ class TyreModel:
         cornering_stiffness_n_per_rad: float | None = None,
         lateral_stiffness_n_per_m: float | None = None,
         camber_slip_ratio: float | None = None, source: str = ARGUMENT,
-        prefix: str = "",
+        keys: Mapping[str, str] | None = None,
     ) -> TyreModel:
         """Resolve the brush parameters (spec routes and defaults) and record assumptions.
 
@@ -591,8 +592,11 @@ class TyreModel:
             None of them: isotropic mesh, ``k_y = k_r``, ``c_py = k_r / (2a)``.
         camber_slip_ratio : float, optional
             k_gamma; default ``a / (3R)`` at the load used.
-        source, prefix : str
-            Named in errors: ``source`` (a file, a preset) and a key prefix (``"tyre."``).
+        source : str
+            Named in errors (a file, a preset); default ``"argument"``.
+        keys : mapping of str to str, optional
+            Key to name in errors for a parameter (e.g. ``{"load_n":
+            "vehicle.corner_load_n"}``); default the parameter's own name.
 
         Raises
         ------
@@ -606,7 +610,7 @@ class TyreModel:
             When the chord is used and ``Fz / k_r > 0.2 R``.
         """
         def key(name: str) -> str:
-            return f"{prefix}{name}"
+            return (keys or {}).get(name, name)
 
         r = float(_positive(radius_m, key("radius_m"), source))
         kr = float(_positive(radial_stiffness_n_per_m, key("radial_stiffness_n_per_m"), source))
@@ -712,18 +716,32 @@ class TyreModel:
         """
         tyre = corner.tyre
         src = source if source is not None else f"corner {corner.name}"
+        radius_mm = float(_positive(corner.wheel.unloaded_radius_mm, "wheel.unloaded_radius_mm",
+                                    src))
         half_mm = tyre.contact_half_length_mm
+        if half_mm is not None:
+            half_mm = float(_positive(half_mm, "tyre.contact_half_length_mm", src))
+            if half_mm > radius_mm:
+                raise InputError(
+                    src, "tyre.contact_half_length_mm", half_mm,
+                    f"contact length 2a = {2 * half_mm:.1f} mm is beyond the wheel diameter "
+                    f"2 wheel.unloaded_radius_mm = {2 * radius_mm:.1f} mm")
+        keys = {name: f"tyre.{name}" for name in (
+            "radial_stiffness_n_per_m", "friction_coefficient", "tread_stiffness_n_per_m2",
+            "cornering_stiffness_n_per_rad", "lateral_stiffness_n_per_m", "camber_slip_ratio")}
+        keys.update(radius_m="wheel.unloaded_radius_mm",
+                    contact_half_length_m="tyre.contact_half_length_mm",
+                    load_n="load_n" if load_n is not None else "vehicle.corner_load_n")
         return cls.from_parameters(
-            radius_m=_mm_to_m(corner.wheel.unloaded_radius_mm, "wheel.unloaded_radius_mm", src),
+            radius_m=1e-3 * radius_mm,
             radial_stiffness_n_per_m=tyre.radial_stiffness_n_per_m,
             friction_coefficient=tyre.friction_coefficient,
             load_n=corner.vehicle.corner_load_n if load_n is None else load_n,
-            contact_half_length_m=None if half_mm is None else _mm_to_m(
-                half_mm, "tyre.contact_half_length_mm", src),
+            contact_half_length_m=None if half_mm is None else 1e-3 * half_mm,
             tread_stiffness_n_per_m2=tyre.tread_stiffness_n_per_m2,
             cornering_stiffness_n_per_rad=tyre.cornering_stiffness_n_per_rad,
             lateral_stiffness_n_per_m=tyre.lateral_stiffness_n_per_m,
-            camber_slip_ratio=tyre.camber_slip_ratio, source=src, prefix="tyre.",
+            camber_slip_ratio=tyre.camber_slip_ratio, source=src, keys=keys,
         )
 
     # ---------------------------------------------------------------- load-dependent values
@@ -1003,10 +1021,6 @@ class TyreModel:
             full_sliding_slip_angle_deg=math.degrees(math.atan(1.0 / float(self.theta()))),
         )
         return out
-
-
-def _mm_to_m(value: float, key: str, source: str) -> float:
-    return float(_positive(value, key, source)) * 1e-3
 
 
 __all__ = [
