@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 from collections.abc import Sequence
 
 from hardpoint import __version__
 from hardpoint.errors import HardpointError
 
-COMMANDS: tuple[str, ...] = ("presets", "sweep")
+COMMANDS: tuple[str, ...] = ("presets", "sweep", "sensitivity", "fit", "wear")
 """Sub-command modules of :mod:`hardpoint.cli`, in the order ``--help`` lists them."""
 
 
@@ -33,10 +34,26 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_NEGATIVE_VALUE = re.compile(r"^-\d[\d.:eE+-]*$")
+
+
+def _join_negative_values(argv: Sequence[str]) -> list[str]:
+    """Turn ``--travel -50:50:11`` into ``--travel=-50:50:11``: argparse would otherwise read
+    a range that starts with a minus sign as an option."""
+    out: list[str] = []
+    for token in argv:
+        if (out and out[-1].startswith("--") and "=" not in out[-1]
+                and _NEGATIVE_VALUE.match(token)):
+            out[-1] = f"{out[-1]}={token}"
+        else:
+            out.append(token)
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else argv))
     try:
         return int(args.func(args))
     except HardpointError as exc:
