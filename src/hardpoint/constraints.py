@@ -1,0 +1,338 @@
+"""Alignment constraints of the optimisation as data, in the normalised form g <= 0.
+
+A :class:`Constraint` bounds one *response expression*: a response of
+:data:`hardpoint.names.RESPONSES` or a sum/difference of them (``"Cx - Cs"``, the camber
+change over the stroke). Each side that is given becomes one normalised inequality
+``g <= 0`` as pymoo expects:
+
+* lower bound ``lo``: ``g = (lo - y) / scale``
+* upper bound ``hi``: ``g = (y - hi) / scale``
+
+``scale`` is, by default, the width ``hi - lo`` of a two-sided band (so ``g = 0.1`` means
+"outside the band by a tenth of its width") and 1 response unit (deg or mm) for a one-sided
+bound. The SPEC writes the bounds as strict inequalities (``-4 < Cs < -3``); a continuous
+optimiser cannot tell ``<`` from ``<=``, so the boundary itself counts as satisfied.
+
+The variable bounds (each coordinate within +/-20 mm of its baseline) are not constraints
+here: they are the box ``xl``/``xu`` of the optimiser (:mod:`hardpoint.optimize`).
+
+Examples
+--------
+>>> import numpy as np
+>>> cs = Constraint("Cs", "Cs", lower=-4.0, upper=-3.0)
+>>> cs.g({"Cs": np.array([-3.5, -2.5])})
+array([[-0.5, -0.5],
+       [-1.5,  0.5]])
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Iterable, Iterator, Mapping
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import numpy.typing as npt
+
+from hardpoint.errors import InputError
+from hardpoint.names import RESPONSES
+
+FloatArray = npt.NDArray[np.float64]
+
+_TERM = re.compile(r"\s*([+-])?\s*([A-Za-z_]\w*)\s*")
+
+
+def parse_expression(expression: str, source: str = "constraints") -> dict[str, float]:
+    """Parse ``"Cx - Cs"`` into ``{"Cx": 1.0, "Cs": -1.0}``.
+
+    Only sums and differences of response names are allowed; no code is evaluated.
+
+    Raises
+    ------
+    InputError
+        If the text is not such a sum or names an unknown response.
+    """
+    terms: dict[str, float] = {}
+    pos = 0
+    text = expression.strip()
+    if not text:
+        raise InputError(source, "expression", expression, "empty expression")
+    while pos < len(text):
+        match = _TERM.match(text, pos)
+        if match is None or match.end() == pos or (pos > 0 and match.group(1) is None):
+            raise InputError(source, "expression", expression,
+                             "expected responses joined by + or -, e.g. 'Cx - Cs'")
+        sign, name = match.group(1), match.group(2)
+        if name not in RESPONSES:
+            raise InputError(source, "expression", expression,
+                             f"unknown response {name!r} (expected: {', '.join(RESPONSES)})")
+        terms[name] = terms.get(name, 0.0) + (-1.0 if sign == "-" else 1.0)
+        pos = match.end()
+    return terms
+
+
+def _unit(terms: Mapping[str, float]) -> str:
+    return "mm" if set(terms) == {"Sm"} else "deg"
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """Bounds on one response expression.
+
+    Attributes
+    ----------
+    name : str
+        Label in tables and on the command line, e.g. ``"Cs"`` or ``"Cx-Cs"``.
+    expression : str
+        Responses joined by ``+``/``-``, e.g. ``"Cx - Cs"`` (see :func:`parse_expression`).
+    lower, upper : float or None
+        Bounds in the response's unit (deg, or mm for ``Sm``); ``None`` = unbounded side.
+    scale : float or None
+        Normalisation of ``g`` in the response's unit; ``None`` = the band width for a
+        two-sided constraint, 1 for a one-sided one.
+    """
+
+    name: str
+    expression: str
+    lower: float | None = None
+    upper: float | None = None
+    scale: float | None = None
+    terms: dict[str, float] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        source = f"constraint {self.name}"
+        object.__setattr__(self, "terms", parse_expression(self.expression, source))
+        for key in ("lower", "upper", "scale"):
+            value = getattr(self, key)
+            if value is not None and not math.isfinite(value):
+                raise InputError(source, key, value, "must be a finite number")
+        if self.lower is None and self.upper is None:
+            raise InputError(source, "lower/upper", None, "give at least one bound")
+        if self.lower is not None and self.upper is not None and self.lower >= self.upper:
+            raise InputError(source, "lower/upper", (self.lower, self.upper),
+                             "the lower bound must be below the upper bound")
+        if self.scale is not None and self.scale <= 0.0:
+            raise InputError(source, "scale", self.scale, "must be positive")
+
+    @property
+    def unit(self) -> str:
+        """Unit of the expression's value: ``"deg"`` or ``"mm"``."""
+        return _unit(self.terms)
+
+    @property
+    def effective_scale(self) -> float:
+        """The normalisation actually used (see ``scale``)."""
+        if self.scale is not None:
+            return float(self.scale)
+        if self.lower is not None and self.upper is not None:
+            return float(self.upper - self.lower)
+        return 1.0
+
+    @property
+    def g_names(self) -> tuple[str, ...]:
+        """Names of the inequalities this constraint contributes: ``"Cs>=-4"``, ``"Cs<=-3"``."""
+        names = []
+        if self.lower is not None:
+            names.append(f"{self.name}>={self.lower:g}")
+        if self.upper is not None:
+            names.append(f"{self.name}<={self.upper:g}")
+        return tuple(names)
+
+    def value(self, responses: Mapping[str, npt.ArrayLike]) -> FloatArray:
+        """Value of the expression, shape (n_designs,), in :attr:`unit`."""
+        terms = [c * np.asarray(responses[name], dtype=np.float64)
+                 for name, c in self.terms.items()]
+        return np.atleast_1d(np.sum(terms, axis=0))
+
+    def g(self, responses: Mapping[str, npt.ArrayLike]) -> FloatArray:
+        """Normalised inequalities, shape (n_designs, len(g_names)); <= 0 is satisfied."""
+        y = self.value(responses)
+        scale = self.effective_scale
+        cols = []
+        if self.lower is not None:
+            cols.append((self.lower - y) / scale)
+        if self.upper is not None:
+            cols.append((y - self.upper) / scale)
+        return np.column_stack(cols)
+
+    def bounded(self, lower: float | None, upper: float | None) -> Constraint:
+        """Return a copy with other bounds (``scale`` kept only if it was given)."""
+        return replace(self, lower=lower, upper=upper)
+
+    def describe(self) -> str:
+        """Human-readable form, e.g. ``"-4 <= Cs <= -3 deg"``."""
+        text = self.expression
+        if self.lower is not None:
+            text = f"{self.lower:g} <= {text}"
+        if self.upper is not None:
+            text = f"{text} <= {self.upper:g}"
+        return f"{text} {self.unit}"
+
+
+@dataclass(frozen=True)
+class ConstraintSet:
+    """An ordered set of constraints with unique names (immutable; edits return copies)."""
+
+    constraints: tuple[Constraint, ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "constraints", tuple(self.constraints))
+        seen: set[str] = set()
+        for c in self.constraints:
+            if c.name in seen:
+                raise InputError("constraints", "name", c.name, "appears twice")
+            seen.add(c.name)
+
+    def __iter__(self) -> Iterator[Constraint]:
+        return iter(self.constraints)
+
+    def __len__(self) -> int:
+        return len(self.constraints)
+
+    def __getitem__(self, name: str) -> Constraint:
+        for c in self.constraints:
+            if c.name == name:
+                return c
+        raise InputError("constraints", "name", name,
+                         f"unknown constraint (expected: {', '.join(self.names)})")
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Constraint names in order."""
+        return tuple(c.name for c in self.constraints)
+
+    @property
+    def g_names(self) -> tuple[str, ...]:
+        """Names of all inequality columns of :meth:`g`, in order."""
+        return tuple(n for c in self.constraints for n in c.g_names)
+
+    @property
+    def n_g(self) -> int:
+        """Number of inequality columns."""
+        return len(self.g_names)
+
+    def g(self, responses: Mapping[str, npt.ArrayLike]) -> FloatArray:
+        """All normalised inequalities, shape (n_designs, n_g); <= 0 is satisfied.
+
+        With no constraints the result has zero columns; ``n_designs`` is taken from the
+        first response.
+        """
+        if not self.constraints:
+            n = np.atleast_1d(np.asarray(next(iter(responses.values())))).shape[0]
+            return np.zeros((n, 0))
+        return np.hstack([c.g(responses) for c in self.constraints])
+
+    def values(self, responses: Mapping[str, npt.ArrayLike]) -> dict[str, FloatArray]:
+        """Value of each constraint's expression, name -> (n_designs,)."""
+        return {c.name: c.value(responses) for c in self.constraints}
+
+    def without(self, *names: str) -> ConstraintSet:
+        """Return the set without the named constraints (each must exist)."""
+        for name in names:
+            self[name]
+        return ConstraintSet(tuple(c for c in self.constraints if c.name not in names))
+
+    def with_bounds(self, name: str, lower: float | None, upper: float | None) -> ConstraintSet:
+        """Return the set with new bounds on constraint ``name``."""
+        target = self[name]
+        return ConstraintSet(tuple(c.bounded(lower, upper) if c is target else c
+                                   for c in self.constraints))
+
+    def with_constraint(self, constraint: Constraint) -> ConstraintSet:
+        """Return the set with ``constraint`` added, or replacing one of the same name."""
+        if constraint.name in self.names:
+            return ConstraintSet(tuple(constraint if c.name == constraint.name else c
+                                       for c in self.constraints))
+        return ConstraintSet((*self.constraints, constraint))
+
+    def report(self, responses: Mapping[str, npt.ArrayLike]) -> list[dict[str, object]]:
+        """One row per constraint for one design: name, expression, value, bounds, unit,
+        the largest normalised g and whether it is satisfied (g <= 0).
+
+        ``responses`` holds scalars or arrays of length 1.
+        """
+        rows: list[dict[str, object]] = []
+        for c in self.constraints:
+            value = float(c.value(responses)[0])
+            g = c.g(responses)[0]
+            worst = float(np.max(g)) if np.all(np.isfinite(g)) else math.nan
+            rows.append({
+                "name": c.name, "expression": c.expression, "value": value,
+                "lower": c.lower, "upper": c.upper, "unit": c.unit,
+                "g": worst, "satisfied": bool(worst <= 0.0),
+            })
+        return rows
+
+
+DEFAULT_CONSTRAINTS = ConstraintSet((
+    Constraint("Cx-Cs", "Cx - Cs", lower=0.0),
+    Constraint("Tx-Ts", "Tx - Ts", lower=0.0),
+    Constraint("Cs", "Cs", lower=-4.0, upper=-3.0),
+    Constraint("Cx", "Cx", lower=0.0, upper=1.0),
+    Constraint("Ts", "Ts", lower=-1.0, upper=0.0),
+    Constraint("Tx", "Tx", lower=1.0, upper=2.0),
+    Constraint("Sm", "Sm", lower=0.0, upper=15.0),
+    Constraint("Ctm", "Ctm", lower=5.0, upper=7.0),
+    Constraint("Km", "Km", lower=-1.0, upper=1.0),
+))
+"""The SPEC's constraints: Cx - Cs > 0; Tx - Ts > 0; -4 < Cs < -3; 0 < Cx < 1; -1 < Ts < 0;
+1 < Tx < 2 (deg); 0 < Sm < 15 (mm); 5 < Ctm < 7; -1 < Km < 1 (deg)."""
+
+
+def parse_bounds(spec: str, source: str = "command line",
+                 key: str = "--constraint") -> tuple[str, float | None, float | None]:
+    """Parse ``"NAME=LO:HI"`` (either side may be empty) into ``(name, lo, hi)``.
+
+    Examples
+    --------
+    >>> parse_bounds("Cs=-4.5:-3")
+    ('Cs', -4.5, -3.0)
+    >>> parse_bounds("Tx-Ts=0:")
+    ('Tx-Ts', 0.0, None)
+    """
+    name, eq, rest = spec.partition("=")
+    lo_text, colon, hi_text = rest.partition(":")
+    if not eq or not colon or not name.strip():
+        raise InputError(source, key, spec, "expected NAME=LO:HI with LO or HI possibly empty")
+
+    def number(text: str) -> float | None:
+        if not text.strip():
+            return None
+        try:
+            value = float(text)
+        except ValueError:
+            raise InputError(source, key, spec, f"{text!r} is not a number") from None
+        if not math.isfinite(value):
+            raise InputError(source, key, spec, "bounds must be finite")
+        return value
+
+    return name.strip(), number(lo_text), number(hi_text)
+
+
+def configured(base: ConstraintSet = DEFAULT_CONSTRAINTS, *,
+               bounds: Iterable[tuple[str, float | None, float | None]] = (),
+               remove: Iterable[str] = (), source: str = "command line") -> ConstraintSet:
+    """Return ``base`` with new bounds for some constraints and others removed.
+
+    A name in ``bounds`` that is not in ``base`` but is a response expression (``"Km"``,
+    ``"Cx - Cs"``) adds a new constraint; both bounds empty removes it.
+    """
+    out = base
+    for name, lo, hi in bounds:
+        if lo is None and hi is None:
+            out = out.without(name)
+        elif name in out.names:
+            out = out.with_bounds(name, lo, hi)
+        else:
+            out = out.with_constraint(Constraint(name, name, lower=lo, upper=hi))
+    for name in remove:
+        if name not in out.names:
+            raise InputError(source, "--no-constraint", name,
+                             f"unknown constraint (expected: {', '.join(out.names)})")
+        out = out.without(name)
+    return out
+
+
+__all__ = ["DEFAULT_CONSTRAINTS", "Constraint", "ConstraintSet", "configured",
+           "parse_bounds", "parse_expression"]
