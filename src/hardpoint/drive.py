@@ -1,0 +1,585 @@
+"""A drive over generated terrain: bounce, contact loss and tyre wear per kilometre.
+
+The chain
+---------
+1. :mod:`hardpoint.terrain` generates a seeded profile and the envelope a rigid wheel of the
+   corner's unloaded radius sees.
+2. :mod:`hardpoint.quarter_car` drives the corner's quarter car (the motion ratio from the
+   kinematic sweep) over it with fixed-step RK4: wheel travel and tyre load in time.
+3. Along the drive, camber, toe, and the contact point's lateral position follow the travel
+   through the kinematic curves of the :class:`~hardpoint.sweep.Sweep` (linear between its
+   samples, held at the end values beyond the stroke). The side slip of the tread is toe
+   plus the scrub of the contact point,
+
+       sigma = tan(toe) + (d y_c / d z) * z' / V,
+
+   with ``y_c`` the contact point's lateral displacement (outboard +, which adds to toe-in:
+   both move the ground inboard relative to the wheel's heading), ``z'`` the travel rate and
+   ``V`` the forward speed. The brush model (:mod:`hardpoint.tire`) turns the slip and the
+   camber into wear work at the *instantaneous* load; a wheel in the air wears nothing.
+
+Results per design, seed and speed (arrays of shape (n_designs, n_seeds, n_speeds)):
+contact-loss fraction, lift-offs per km, longest airborne distance, dynamic load coefficient
+``sigma(Fz) / Fz0`` (``Fz0`` the static corner load), peak and mean tyre load, body
+acceleration RMS, travel RMS, maximum and minimum, the time at the stops, histograms of
+travel, camber and toe, the wear work per km (J/km), and the comprehensive wear work
+weighted by the drive's travel distribution (N mm per contact passage, at the static load).
+
+The statistics of the quarter car are taken at every integration step; the wear work and
+the histograms use the recorded (decimated, default 10 ms) samples.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from hardpoint import quarter_car as qcar
+from hardpoint import terrain
+from hardpoint.corner import Corner
+from hardpoint.errors import InputError
+from hardpoint.sweep import Sweep
+
+FloatArray = npt.NDArray[np.float64]
+
+SOURCE = "drive"
+
+DEFAULT_TERRAIN_CLASS = "C"
+"""ISO 8608 class of the default drive."""
+
+METRICS: dict[str, str] = {
+    "contact_loss_fraction": "share of the drive with no tyre load, -",
+    "liftoffs_per_km": "lift-offs (contact to no contact) per km",
+    "longest_airborne_m": "longest distance without tyre load, m",
+    "dlc": "dynamic load coefficient sigma(Fz) / Fz0, -",
+    "peak_load_n": "largest tyre load, N",
+    "mean_tyre_load_n": "time-mean tyre load, N",
+    "body_acc_rms_m_s2": "RMS of the body's vertical acceleration, m/s^2",
+    "travel_rms_mm": "RMS wheel travel about the design position, mm",
+    "travel_max_mm": "largest jounce, mm",
+    "travel_min_mm": "largest rebound (most negative travel), mm",
+    "bump_stop_fraction": "share of the drive on the bump stop, -",
+    "rebound_stop_fraction": "share of the drive on the rebound stop, -",
+    "spring_unseated_fraction": "share of the drive with the spring beyond its free length, -",
+    "max_tyre_deflection_mm": "largest tyre deflection, mm",
+    "tyre_bottoming_fraction": "share of the recorded contact samples with the tyre "
+                               "bottomed (deflection past the bottoming limit), -",
+    "wear_per_km_j": "brush wear work per km driven at the instantaneous load, J/km",
+    "wear_toe_per_km_j": "toe (and scrub) part of wear_per_km_j, J/km",
+    "wear_camber_per_km_j": "camber part of wear_per_km_j, J/km",
+    "weighted_wear_nmm": "comprehensive wear work per contact passage at the static load, "
+                         "weighted by the drive's in-contact travel distribution, N mm",
+    "comprehensive_wear_nmm": "comprehensive wear work: the plain mean over the stroke at the "
+                              "static load, N mm",
+}
+"""Every result of :class:`Drive`, with units."""
+
+HISTOGRAMS = ("travel_mm", "camber_deg", "toe_deg")
+
+
+@dataclass(frozen=True)
+class Histogram:
+    """Histogram of a quantity over the recorded samples of a drive.
+
+    Attributes
+    ----------
+    edges : ndarray, shape (n_bins + 1,)
+        Bin edges (unit in the quantity's name).
+    counts : ndarray, shape (n_designs, n_seeds, n_speeds, n_bins)
+        Share of all recorded samples in each bin, -.
+    contact_counts : ndarray, shape (n_designs, n_seeds, n_speeds, n_bins)
+        Share of all recorded samples in each bin with the tyre on the ground, -.
+    """
+
+    edges: FloatArray
+    counts: FloatArray
+    contact_counts: FloatArray
+
+
+@dataclass(frozen=True)
+class Drive:
+    """Result of :func:`drive`.
+
+    Attributes
+    ----------
+    corner : Corner
+    sweep : Sweep
+        The kinematic curves used (batch-shaped).
+    profiles : tuple of terrain.Profile
+        One per seed.
+    simulation : quarter_car.Simulation
+    seeds : tuple of int
+    speeds_kmh : ndarray, shape (n_speeds,)
+    distance_km : float
+    camber_mode : str
+    metrics : dict of str to ndarray, shape (n_designs, n_seeds, n_speeds)
+        See :data:`METRICS`. NaN for a design whose sweep failed.
+    histograms : dict of str to Histogram
+        ``travel_mm``, ``camber_deg``, ``toe_deg``.
+    wear_curve_nmm : ndarray, shape (n_designs, n_travel)
+        Wear work per passage along the stroke at the static load, N mm.
+    ok : ndarray of bool, shape (n_designs,)
+        Designs with complete kinematic curves.
+    """
+
+    corner: Corner
+    sweep: Sweep
+    profiles: tuple[terrain.Profile, ...]
+    simulation: qcar.Simulation
+    seeds: tuple[int, ...]
+    speeds_kmh: FloatArray
+    distance_km: float
+    camber_mode: str
+    metrics: dict[str, FloatArray]
+    histograms: dict[str, Histogram]
+    wear_curve_nmm: FloatArray
+    ok: npt.NDArray[np.bool_]
+    _valid: npt.NDArray[np.int64] = field(repr=False)
+
+    @property
+    def quarter_car(self) -> qcar.QuarterCar:
+        """The quarter cars of the valid designs."""
+        return self.simulation.quarter_car
+
+    def scalar(self, name: str, design: int = 0, seed: int = 0, speed: int = 0) -> float:
+        """One metric of one design, seed index and speed index."""
+        return float(self.metrics[name][design, seed, speed])
+
+    def results(self, design: int = 0, seed: int = 0, speed: int = 0) -> dict[str, float]:
+        """Every metric of one lane as plain floats (JSON-ready)."""
+        return {name: self.scalar(name, design, seed, speed) for name in METRICS}
+
+    def history(self, design: int = 0, seed: int = 0, speed: int = 0) -> dict[str, FloatArray]:
+        """Recorded time history of one lane, boundary units (mm, deg, N).
+
+        Returns
+        -------
+        dict of str to ndarray, shape (n,)
+            ``time_s``, ``distance_m``, ``road_mm``, ``body_mm``, ``wheel_mm``, ``travel_mm``,
+            ``tyre_load_n``, ``body_acc_m_s2``, ``camber_deg``, ``toe_deg``, ``slip_deg``,
+            ``wear_per_m_j``.
+        """
+        if not self.ok[design]:
+            raise InputError(SOURCE, "design", design, "this design's sweep failed")
+        d = int(np.searchsorted(self._valid, design))
+        sim = self.simulation
+        n = int((sim.steps[d, seed, speed] - 1) // sim.record_every + 1)
+        ch = {name: sim.channel(name)[d, seed, speed, :n] for name in qcar.CHANNELS}
+        t = sim.record_time_s[:n]
+        v = sim.speeds_m_s[speed]
+        travel = (ch["wheel_m"] - ch["body_m"]) * 1e3
+        rate = ch["wheel_m_s"] - ch["body_m_s"]
+        curves = _curves(self.sweep, self._valid[d : d + 1])
+        camber, toe, slip = _along(curves, travel[None], rate[None], v)
+        energy = _wear_energy(self._tyre(), toe, camber, ch["tyre_load_n"][None],
+                              self.camber_mode)[0]
+        return {
+            "time_s": t,
+            "distance_m": v * t,
+            "road_mm": ch["road_m"] * 1e3,
+            "body_mm": ch["body_m"] * 1e3,
+            "wheel_mm": ch["wheel_m"] * 1e3,
+            "travel_mm": travel,
+            "tyre_load_n": ch["tyre_load_n"],
+            "body_acc_m_s2": ch["body_acc_m_s2"],
+            "camber_deg": camber[0],
+            "toe_deg": toe[0],
+            "slip_deg": np.degrees(np.arctan(slip[0])),
+            "wear_per_m_j": energy[0],
+        }
+
+    def _tyre(self):  # type: ignore[no-untyped-def]
+        return _tyre_model(self.corner)
+
+    def settings(self) -> dict[str, object]:
+        """The inputs of the drive, JSON-ready."""
+        spec = self.profiles[0].spec
+        qc = self.quarter_car
+        nf = qcar.natural_frequencies(qc)
+        return {
+            "terrain": _spec_dict(spec),
+            "terrain_g0_m3": spec.background_g0_m3,
+            "speeds_kmh": [float(s) for s in self.speeds_kmh],
+            "distance_km": self.distance_km,
+            "seeds": list(self.seeds),
+            "dt_s": self.simulation.dt_s,
+            "record_dt_s": self.simulation.record_dt_s,
+            "camber_mode": self.camber_mode,
+            "wheel_radius_mm": self.corner.wheel.unloaded_radius_mm,
+            "quarter_car": {
+                "sprung_mass_kg": qc.sprung_mass_kg,
+                "unsprung_mass_kg": qc.unsprung_mass_kg,
+                "gravity_m_s2": qc.gravity_m_s2,
+                "spring_n_per_m": qc.spring_n_per_m,
+                "damper_n_s_per_m": qc.damper_n_s_per_m,
+                "tyre_n_per_m": qc.tyre_n_per_m,
+                "tyre_damping_n_s_per_m": qc.tyre_damping_n_s_per_m,
+                "tyre_bottoming_mm": qc.tyre_bottoming_mm,
+                "bump_stop_mm": qc.bump_stop_mm,
+                "rebound_stop_mm": qc.rebound_stop_mm,
+                "stop_n_per_m": qc.stop_n_per_m,
+                "stop_damping_n_s_per_m": qc.stop_damping_n_s_per_m,
+                "spring_can_pull": qc.spring_can_pull,
+                "corner_load_n": qc.corner_load_n,
+                "preload_n": [float(x) for x in qc.preload_n],
+                "motion_ratio_at_design": [float(x) for x in qc.motion_ratio_at(0.0)],
+                "wheel_rate_n_per_m": [float(x) for x in nf.wheel_rate_n_per_m],
+                "wheel_damping_n_s_per_m": [float(x) for x in qc.wheel_damping_n_s_per_m],
+                "body_hz": [float(x) for x in nf.body_hz],
+                "wheel_hop_hz": [float(x) for x in nf.wheel_hz],
+            },
+            "assumptions": [
+                "constant forward speed; the wheel follows the envelope of a rigid wheel of "
+                "the unloaded radius; the tyre is a unilateral radial spring",
+                "spring and damper act along the damper axis through the kinematic motion "
+                "ratio; the coil spring cannot pull" if not qc.spring_can_pull else
+                "spring and damper act along the damper axis through the kinematic motion "
+                "ratio; the spring is captive (can pull)",
+                "camber, toe and contact-point lateral position follow the travel through the "
+                "sweep, held at the stroke-end values beyond it",
+                "slip = tan(toe) + scrub velocity / speed; wear work from the brush model at "
+                "the instantaneous load (loads past k_r R are clipped for the contact length)",
+                *_tyre_model(self.corner).assumptions,
+            ],
+        }
+
+
+# ------------------------------------------------------------------------- tyre adapter
+
+
+def _tyre_model(corner: Corner):  # type: ignore[no-untyped-def]
+    """The brush tyre of the corner at its static load (:class:`hardpoint.tire.TyreModel`)."""
+    from hardpoint import tire
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", tire.LargeDeflectionWarning)
+        return tire.TyreModel.from_corner(corner)
+
+
+def _brush_wear_nmm(model, toe_deg: FloatArray, camber_deg: FloatArray,  # type: ignore[no-untyped-def]
+                    load_n: FloatArray | None, mode: str) -> tuple[FloatArray, FloatArray,
+                                                                   FloatArray]:
+    """Adapter to ``hardpoint.tire``: wear work per passage (toe part, camber part, total)
+    in N mm and the contact half-length in m, at ``load_n`` (None = the static load)."""
+    from hardpoint import tire
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", tire.LargeDeflectionWarning)
+        w = model.wear(toe_deg, camber_deg, load_n, mode=mode)
+        a = model.half_length_m(load_n)
+    return (np.asarray(w.toe_nmm), np.asarray(w.camber_nmm),
+            np.broadcast_to(np.asarray(a), np.shape(w.total_nmm)))
+
+
+def _wear_energy(model, toe_deg: FloatArray, camber_deg: FloatArray,  # type: ignore[no-untyped-def]
+                 load_n: FloatArray, mode: str) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Wear work per metre travelled E' = W / (2a) at the instantaneous load, J/m.
+
+    Returns (total, toe part, camber part), each shaped like ``load_n``; zero where the
+    load is zero. Loads past ``k_r R`` (the tyre bottomed) are clipped just below it for the
+    contact length, which cannot exceed the wheel's diameter.
+    """
+    fz = np.asarray(load_n, dtype=np.float64)
+    toe = np.broadcast_to(toe_deg, fz.shape)
+    cam = np.broadcast_to(camber_deg, fz.shape)
+    out = np.zeros((3, *fz.shape))
+    on = fz > 0.0
+    if not on.any():
+        return out[0], out[1], out[2]
+    fz_max = model.radial_stiffness_n_per_m * model.radius_m * (1.0 - 1e-6)
+    load = np.minimum(fz[on], fz_max)
+    w_toe, w_cam, a = _brush_wear_nmm(model, toe[on], cam[on], load, mode)
+    scale = 1e-3 / (2.0 * a)  # N mm per passage -> J per metre
+    out[1][on] = w_toe * scale
+    out[2][on] = w_cam * scale
+    out[0][on] = out[1][on] + out[2][on]
+    return out[0], out[1], out[2]
+
+
+# ------------------------------------------------------------------------- kinematics
+
+
+@dataclass(frozen=True)
+class _Curves:
+    travel_mm: FloatArray          # (n_t,)
+    camber_deg: FloatArray         # (n_d, n_t)
+    toe_deg: FloatArray            # (n_d, n_t)
+    contact_y_mm: FloatArray       # (n_d, n_t)
+    contact_dy_dz: FloatArray      # (n_d, n_t)
+
+
+def _curves(sw: Sweep, rows: npt.NDArray[np.int64]) -> _Curves:
+    def rows_of(name: str) -> FloatArray:
+        return np.atleast_2d(getattr(sw, name))[rows]
+
+    y = rows_of("contact_half_track_change_mm")
+    return _Curves(sw.travel_mm, rows_of("camber_deg"), rows_of("toe_deg"), y,
+                   np.gradient(y, sw.travel_mm, axis=1))
+
+
+def _interp_rows(x: FloatArray, xp: FloatArray, fp: FloatArray) -> FloatArray:
+    """Row-wise linear interpolation, held at the ends: x (n_d, ...), fp (n_d, n_t)."""
+    h = xp[1] - xp[0]
+    uniform = np.allclose(np.diff(xp), h)
+    if not uniform:
+        return np.stack([np.interp(x[i], xp, fp[i]) for i in range(fp.shape[0])])
+    f = np.clip((x - xp[0]) / h, 0.0, xp.size - 1.0)
+    j = np.minimum(f.astype(np.int64), xp.size - 2)
+    u = f - j
+    rows = np.arange(fp.shape[0]).reshape((-1,) + (1,) * (x.ndim - 1))
+    return fp[rows, j] * (1.0 - u) + fp[rows, j + 1] * u
+
+
+def _along(c: _Curves, travel_mm: FloatArray, rate_m_s: FloatArray,
+           speed_m_s: float | FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Camber (deg), toe (deg) and side slip sigma (-) along a drive, arrays (n_d, ...)."""
+    camber = _interp_rows(travel_mm, c.travel_mm, c.camber_deg)
+    toe = _interp_rows(travel_mm, c.travel_mm, c.toe_deg)
+    dydz = _interp_rows(travel_mm, c.travel_mm, c.contact_dy_dz)
+    inside = (travel_mm >= c.travel_mm[0]) & (travel_mm <= c.travel_mm[-1])
+    scrub = np.where(inside, dydz * rate_m_s, 0.0)  # m/s: (mm/mm) * m/s
+    slip = np.tan(np.radians(toe)) + scrub / speed_m_s
+    return camber, toe, slip
+
+
+# ------------------------------------------------------------------------- the drive
+
+
+def _spec_dict(spec: terrain.TerrainSpec) -> dict[str, object]:
+    out = asdict(spec)
+    lo, hi = spec.band_cycles_per_m
+    out["band_cycles_per_m"] = [lo, hi if math.isfinite(hi) else None]
+    return out
+
+
+def _as_tuple(values: int | float | Sequence[int] | Sequence[float] | npt.ArrayLike,
+              key: str) -> FloatArray:
+    arr = np.atleast_1d(np.asarray(values, dtype=np.float64))
+    if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)):
+        raise InputError(SOURCE, key, values, "must be one or more finite numbers")
+    return arr
+
+
+def drive(
+    corner: Corner,
+    sw: Sweep,
+    *,
+    terrain_spec: terrain.TerrainSpec | None = None,
+    speeds_kmh: float | Sequence[float] = 10.0,
+    distance_km: float = 1.0,
+    seeds: int | Sequence[int] = 1,
+    dt_s: float = qcar.DEFAULT_DT_S,
+    record_dt_s: float = 0.01,
+    camber_mode: str = "parts",
+    histogram_bins: int = 48,
+    quarter_car: dict[str, float | bool | None] | None = None,
+    profiles: Sequence[terrain.Profile] | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> Drive:
+    """Drive a corner (or a batch of designs) over generated terrain.
+
+    Parameters
+    ----------
+    corner : Corner
+        Vehicle, wheel and tyre data (shared by every design).
+    sw : Sweep
+        Kinematic curves: one corner (:func:`hardpoint.sweep.sweep`) or a batch
+        (:func:`hardpoint.sweep.sweep_batch`); needs ``motion_ratio``, ``camber_deg``,
+        ``toe_deg`` and ``contact_half_track_change_mm`` along ``travel_mm``.
+    terrain_spec : terrain.TerrainSpec, optional
+        Default: class C with the default craters and rocks.
+    speeds_kmh : float or sequence of float
+        Forward speeds, km/h.
+    distance_km : float
+        Distance of each drive, km.
+    seeds : int or sequence of int
+        One terrain per seed.
+    dt_s, record_dt_s : float
+        RK4 step and recording interval (a multiple of the step), s.
+    camber_mode : {"parts", "signed", "spin"}
+        Camber route of the brush model.
+    histogram_bins : int
+        Bins of the travel, camber and toe histograms.
+    quarter_car : dict, optional
+        Overrides of :class:`~hardpoint.quarter_car.QuarterCar` fields (e.g.
+        ``{"unsprung_mass_kg": 40.0, "tyre_damping_n_s_per_m": 300.0}``).
+    profiles : sequence of terrain.Profile, optional
+        Use these profiles (one per seed) instead of generating them.
+    progress : callable, optional
+        ``progress(fraction)`` during the integration.
+
+    Returns
+    -------
+    Drive
+    """
+    from hardpoint.tire import CAMBER_MODES
+
+    if camber_mode not in CAMBER_MODES:
+        raise InputError(SOURCE, "camber_mode", camber_mode,
+                         f"expected one of {', '.join(CAMBER_MODES)}")
+    speeds = _as_tuple(speeds_kmh, "speeds_kmh")
+    if np.any(speeds <= 0.0):
+        raise InputError(SOURCE, "speeds_kmh", speeds_kmh, "speeds must be > 0 km/h")
+    if not (math.isfinite(distance_km) and distance_km > 0.0):
+        raise InputError(SOURCE, "distance_km", distance_km, "must be a finite number > 0")
+    seed_list = tuple(int(s) for s in np.atleast_1d(seeds))
+    if not (math.isfinite(dt_s) and dt_s > 0.0):
+        raise InputError(SOURCE, "dt_s", dt_s, "must be a finite number > 0")
+    if not (math.isfinite(record_dt_s) and record_dt_s >= dt_s):
+        raise InputError(SOURCE, "record_dt_s", record_dt_s, f"must be >= dt_s = {dt_s}")
+    record_every = round(record_dt_s / dt_s)
+    if abs(record_every * dt_s - record_dt_s) > 1e-9 * record_dt_s:
+        raise InputError(SOURCE, "record_dt_s", record_dt_s,
+                         f"must be a whole multiple of dt_s = {dt_s}")
+    if not (isinstance(histogram_bins, int) and histogram_bins >= 1):
+        raise InputError(SOURCE, "histogram_bins", histogram_bins, "must be an integer >= 1")
+
+    mr_all = np.atleast_2d(sw.motion_ratio)
+    needed = np.stack([np.atleast_2d(getattr(sw, n)) for n in
+                       ("motion_ratio", "camber_deg", "toe_deg", "contact_half_track_change_mm")])
+    ok = np.all(np.isfinite(needed), axis=(0, 2))
+    valid = np.flatnonzero(ok)
+    if valid.size == 0:
+        raise InputError(SOURCE, "sweep", "all designs",
+                         "no design has complete kinematic curves (every sweep failed)")
+    overrides = dict(quarter_car or {})
+    qc = qcar.QuarterCar.from_corner(corner, sw.travel_mm, mr_all[valid], **overrides)
+
+    distance_m = distance_km * 1e3
+    radius_m = corner.wheel.unloaded_radius_mm * 1e-3
+    if profiles is None:
+        spec = terrain_spec or terrain.TerrainSpec(terrain_class=DEFAULT_TERRAIN_CLASS)
+        margin = 2.0 * radius_m + 1.0
+        profiles = tuple(terrain.generate(distance_m + margin, spec, wheel_radius_m=radius_m,
+                                          seed=s) for s in seed_list)
+    else:
+        profiles = tuple(profiles)
+        if len(profiles) != len(seed_list):
+            raise InputError(SOURCE, "profiles", len(profiles),
+                             f"need one profile per seed ({len(seed_list)})")
+    spacing = profiles[0].spacing_m
+    n_x = min(p.envelope_m.size for p in profiles)
+    env = np.stack([p.envelope_m[:n_x] for p in profiles])
+    sim = qcar.simulate(qc, env, spacing, speeds / 3.6, distance_m, dt_s=dt_s,
+                        record_every=record_every, progress=progress)
+
+    tyre = _tyre_model(corner)
+    curves = _curves(sw, valid)
+    metrics, hists = _evaluate(sim, curves, tyre, speeds / 3.6, distance_km, camber_mode,
+                               histogram_bins, qc)
+    wear_curve = _static_wear_curve(tyre, np.atleast_2d(sw.camber_deg), np.atleast_2d(sw.toe_deg),
+                                    camber_mode)
+    shape = (ok.size, len(seed_list), speeds.size)
+    full = {k: _scatter(v, valid, shape) for k, v in metrics.items()}
+    full_h = {k: Histogram(h.edges, _scatter(h.counts, valid, (*shape, h.counts.shape[-1])),
+                           _scatter(h.contact_counts, valid, (*shape, h.counts.shape[-1])))
+              for k, h in hists.items()}
+    return Drive(corner=corner, sweep=sw, profiles=profiles, simulation=sim, seeds=seed_list,
+                 speeds_kmh=speeds, distance_km=float(distance_km), camber_mode=camber_mode,
+                 metrics=full, histograms=full_h, wear_curve_nmm=wear_curve, ok=ok,
+                 _valid=valid)
+
+
+def _scatter(values: FloatArray, rows: npt.NDArray[np.int64], shape: tuple[int, ...]
+             ) -> FloatArray:
+    out = np.full(shape, np.nan)
+    out[rows] = values
+    return out
+
+
+def _static_wear_curve(tyre, camber_deg: FloatArray, toe_deg: FloatArray,  # type: ignore[no-untyped-def]
+                       mode: str) -> FloatArray:
+    ok = np.isfinite(camber_deg) & np.isfinite(toe_deg)
+    out = np.full(camber_deg.shape, np.nan)
+    if ok.any():
+        w_toe, w_cam, _a = _brush_wear_nmm(tyre, toe_deg[ok], camber_deg[ok], None, mode)
+        out[ok] = w_toe + w_cam
+    return out
+
+
+def _evaluate(sim: qcar.Simulation, curves: _Curves, tyre, speeds_m_s: FloatArray,  # type: ignore[no-untyped-def]
+              distance_km: float, mode: str, bins: int, qc: qcar.QuarterCar
+              ) -> tuple[dict[str, FloatArray], dict[str, Histogram]]:
+    n = sim.stat("samples")
+    fz0 = qc.corner_load_n
+    m: dict[str, FloatArray] = {
+        "contact_loss_fraction": 1.0 - sim.contact_fraction,
+        "liftoffs_per_km": sim.stat("liftoffs") / distance_km,
+        "longest_airborne_m": sim.longest_airborne_m,
+        "dlc": sim.tyre_load_std_n / fz0,
+        "peak_load_n": sim.stat("max_fz"),
+        "mean_tyre_load_n": sim.mean_tyre_load_n,
+        "body_acc_rms_m_s2": np.sqrt(sim.stat("sum_acc2") / n),
+        "travel_rms_mm": 1e3 * np.sqrt(sim.stat("sum_x2") / n),
+        "travel_max_mm": 1e3 * sim.stat("max_x"),
+        "travel_min_mm": 1e3 * sim.stat("min_x"),
+        "bump_stop_fraction": sim.stat("bump_stop_samples") / n,
+        "rebound_stop_fraction": sim.stat("rebound_stop_samples") / n,
+        "spring_unseated_fraction": sim.stat("unseated_samples") / n,
+        "max_tyre_deflection_mm": 1e3 * sim.stat("max_deflection"),
+    }
+    travel = sim.travel_m * 1e3                      # (n_d, n_p, n_v, n_rec), NaN past the end
+    rate = sim.travel_rate_m_s
+    fz = sim.channel("tyre_load_n")
+    road = sim.channel("road_m")
+    wheel = sim.channel("wheel_m")
+    valid = np.isfinite(travel)
+    travel0 = np.where(valid, travel, 0.0)
+    fz0_arr = np.where(valid, fz, 0.0)
+    v = speeds_m_s[None, None, :, None]
+    camber, toe, slip = _along(curves, travel0, np.where(valid, rate, 0.0), v)
+    toe_eff = np.degrees(np.arctan(slip))
+    energy, e_toe, e_cam = _wear_energy(tyre, toe_eff, camber, fz0_arr, mode)
+    # each recorded sample stands for the same distance V * record_dt: the wear per km is
+    # 1000 m/km times the mean of E' (J/m) over the samples
+    n_rec = valid.sum(axis=-1)
+    m["wear_per_km_j"] = 1e3 * energy.sum(axis=-1) / n_rec
+    m["wear_toe_per_km_j"] = 1e3 * e_toe.sum(axis=-1) / n_rec
+    m["wear_camber_per_km_j"] = 1e3 * e_cam.sum(axis=-1) / n_rec
+    delta = qc.static_tyre_deflection_m + road - wheel
+    contact = valid & (fz > 0.0)
+    bottom = np.inf if qc.tyre_bottoming_mm is None else qc.tyre_bottoming_mm * 1e-3
+    m["tyre_bottoming_fraction"] = ((contact & (delta > bottom)).sum(axis=-1)
+                                    / np.maximum(contact.sum(axis=-1), 1))
+    # comprehensive wear, static load, weighted by the in-contact travel distribution
+    w_static = _static_wear_curve(tyre, curves.camber_deg, curves.toe_deg, mode)  # (n_d, n_t)
+    w_at = _interp_rows(travel0, curves.travel_mm, w_static)
+    m["weighted_wear_nmm"] = (np.where(contact, w_at, 0.0).sum(axis=-1)
+                              / np.maximum(contact.sum(axis=-1), 1))
+    m["weighted_wear_nmm"] = np.where(contact.any(axis=-1), m["weighted_wear_nmm"], np.nan)
+    span = curves.travel_mm[-1] - curves.travel_mm[0]
+    comp = np.trapezoid(w_static, curves.travel_mm, axis=1) / span
+    m["comprehensive_wear_nmm"] = np.broadcast_to(comp[:, None, None], n.shape).copy()
+    # histograms (shares of the recorded samples)
+    hists: dict[str, Histogram] = {}
+    for name, values, lo, hi in (
+        ("travel_mm", travel0, min(curves.travel_mm[0], np.nanmin(travel)),
+         max(curves.travel_mm[-1], np.nanmax(travel))),
+        ("camber_deg", camber, np.min(curves.camber_deg), np.max(curves.camber_deg)),
+        ("toe_deg", toe, np.min(curves.toe_deg), np.max(curves.toe_deg)),
+    ):
+        if not hi > lo:
+            lo, hi = lo - 0.5, hi + 0.5
+        edges = np.linspace(lo, hi, bins + 1)
+        idx = np.clip(np.searchsorted(edges, values, side="right") - 1, 0, bins - 1)
+        counts = np.zeros((*values.shape[:-1], bins))
+        ccounts = np.zeros_like(counts)
+        flat_idx = idx.reshape(-1, idx.shape[-1])
+        fv = valid.reshape(-1, idx.shape[-1])
+        fc = contact.reshape(-1, idx.shape[-1])
+        fcounts = counts.reshape(-1, bins)
+        fcc = ccounts.reshape(-1, bins)
+        for lane in range(flat_idx.shape[0]):
+            fcounts[lane] = np.bincount(flat_idx[lane][fv[lane]], minlength=bins)
+            fcc[lane] = np.bincount(flat_idx[lane][fc[lane]], minlength=bins)
+        total = np.maximum(n_rec[..., None], 1)
+        hists[name] = Histogram(edges, counts / total, ccounts / total)
+    return m, hists
+
+
+__all__ = ["DEFAULT_TERRAIN_CLASS", "HISTOGRAMS", "METRICS", "Drive", "Histogram", "drive"]
