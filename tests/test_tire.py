@@ -84,6 +84,8 @@ def test_worked_example_toe_one_degree(model) -> None:
     check(r.wear_nmm, "263.180")
     w = model.wear(1.0, 0.0)
     check(w.total_nmm, "263.180")
+    check(w.energy_n, "0.800171")
+    assert w.half_length_m == model.half_length_m()
     check(w.toe_nmm, "263.180")
     assert w.camber_nmm == 0.0
 
@@ -97,6 +99,7 @@ def test_worked_example_camber_one_degree(model) -> None:
     check(w.camber_nmm / (2e3 * a), "0.027435")              # E' = W / 2a
     sigma = math.tan(math.radians(float(model.camber_slip_ratio_at())))
     check(model.lateral(sigma).energy_n, "0.027435")
+    check(w.energy_n, "0.027435")
     both = model.wear(1.0, 1.0)
     check(both.total_nmm, "272.204")
     check(both.toe_nmm, "263.180")
@@ -132,6 +135,7 @@ def test_worked_example_spin(model) -> None:
     check(same.energy_n, "0.814191")
     check(same.wear_nmm, "267.792")
     check(model.wear(1.0, -1.0, mode="spin").total_nmm, "267.792")
+    check(model.wear(1.0, -1.0, mode="spin").energy_n, "0.814191")
     opposing = model.spin(1.0, 1.0)
     check(1e3 * opposing.slide_start_m, "318.407")
     check(opposing.force_n, "37.2149")

@@ -498,12 +498,18 @@ class WearWork:
         Wear work per contact passage W, N·mm.
     mode : str
         Camber mode used, one of :data:`CAMBER_MODES`.
+    energy_n : ndarray or float
+        Total wear work per metre travelled ``E' = W / (2a)``, J/m (= N).
+    half_length_m : ndarray or float
+        Contact half-length a at the load used, m.
     """
 
     toe_nmm: FloatArray | float
     camber_nmm: FloatArray | float
     total_nmm: FloatArray | float
     mode: str
+    energy_n: FloatArray | float = 0.0
+    half_length_m: FloatArray | float = 0.0
 
 
 @dataclass(frozen=True)
@@ -922,7 +928,8 @@ class TyreModel:
         Returns
         -------
         WearWork
-            Toe part ``W(toe, 0)``, camber part ``total - toe part`` and total, N·mm.
+            Toe part ``W(toe, 0)``, camber part ``total - toe part`` and total, N·mm, and
+            the total per metre travelled ``E'``, J/m.
 
         Raises
         ------
@@ -951,9 +958,11 @@ class TyreModel:
             else:
                 total = np.asarray(self.spin(toe, camber, lf).wear_nmm)
             camber_part = total - toe_part
-        toe_part, camber_part, total = np.broadcast_arrays(toe_part, camber_part, total)
+        a = np.asarray(self.half_length_m(lf))
+        toe_part, camber_part, total, a = np.broadcast_arrays(toe_part, camber_part, total, a)
         return WearWork(toe_nmm=_out(toe_part), camber_nmm=_out(camber_part),
-                        total_nmm=_out(total), mode=mode)
+                        total_nmm=_out(total), mode=mode, energy_n=_out(total / (2e3 * a)),
+                        half_length_m=_out(a))
 
     @staticmethod
     def _check_slip_angle(alpha_rad: FloatArray, key: str, value: FloatArray) -> None:
