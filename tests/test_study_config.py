@@ -1,0 +1,96 @@
+"""Study files: defaults, and an error that names the key for each kind of mistake."""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from hardpoint import study
+from hardpoint.errors import InputError
+
+
+def _data() -> dict:
+    return tomllib.loads(study.DEFAULT_TEXT)
+
+
+def test_default_text_is_the_spec_default() -> None:
+    s = study.parse(_data(), "defaults")
+    assert s == dataclasses.replace(study.defaults(), source="defaults")
+    assert (s.travel_min_mm, s.travel_max_mm, s.travel_points) == (-120.0, 120.0, 241)
+    assert (s.population, s.generations, s.seed, s.weights) == (100, 200, 1, (1.0, 1.5))
+    assert s.optimization_mode == "exact" and s.variables == "selected"
+    assert s.threshold_pct == 5.0 and s.half_range_mm == 20.0
+    bounds = {c.name: (c.expression, c.lower, c.upper) for c in s.constraints}
+    assert bounds == {
+        "Cx-Cs": ("Cx - Cs", 0.0, None), "Tx-Ts": ("Tx - Ts", 0.0, None),
+        "Cs": ("Cs", -4.0, -3.0), "Cx": ("Cx", 0.0, 1.0), "Ts": ("Ts", -1.0, 0.0),
+        "Tx": ("Tx", 1.0, 2.0), "Sm": ("Sm", 0.0, 15.0), "Ctm": ("Ctm", 5.0, 7.0),
+        "Km": ("Km", -1.0, 1.0)}
+
+
+def test_an_empty_file_takes_every_default() -> None:
+    s = study.parse({}, "empty")
+    assert s.corner_preset == "lunar-rover" and s.constraints == study.defaults().constraints
+
+
+@pytest.mark.parametrize(("section", "key", "value", "problem"), [
+    ("optimization", "populaton", 10, "did you mean 'population'"),
+    ("optimization", "population", "many", "whole number"),
+    ("optimization", "population", 2, ">= 4"),
+    ("optimization", "mode", "fast", "one of exact, surrogate, both"),
+    ("optimization", "weights", [1.0], "[camber, toe]"),
+    ("optimization", "variables", ["lca_outer.w"], "unknown design variable"),
+    ("travel", "min_mm", 10.0, "<= 0"),
+    ("travel", "points", 2, ">= 3"),
+    ("tyre", "mode", "exact", "parts, signed, spin"),
+    ("sensitivity", "threshold_pct", 150.0, "<= 100"),
+    ("surrogate", "pure_quadratic", "yes", "true or false"),
+    ("variables", "half_range_mm", 0.0, "> 0"),
+    ("constraints", "Tx", [3.0, 1.0], "lower bound must be below"),
+    ("constraints", "Qq", [0.0, 1.0], "unknown response"),
+    ("constraints", "Zz", False, "no default constraint"),
+    ("constraints", "Cs", ["none", "none"], "at least one bound"),
+    ("corner", "preset", "mars", "unknown preset"),
+])
+def test_bad_value_names_its_key(section: str, key: str, value: object, problem: str,
+                                 tmp_path: Path) -> None:
+    data = _data()
+    data.setdefault(section, {})[key] = value
+    with pytest.raises(InputError) as info:
+        study.parse(data, "my-study.toml", tmp_path)
+    assert info.value.key == f"{section}.{key}"
+    assert problem in str(info.value) and "my-study.toml" in str(info.value)
+
+
+def test_unknown_section(tmp_path: Path) -> None:
+    path = tmp_path / "s.toml"
+    path.write_text("[optimisation]\npopulation = 10\n")
+    with pytest.raises(InputError, match=r"s.toml: optimisation = .*did you mean 'optimization'"):
+        study.load(path)
+
+
+def test_corner_file_is_relative_to_the_study(tmp_path: Path) -> None:
+    from hardpoint.corner_file import dump, load_preset
+
+    dump(load_preset("lunar-rover"), tmp_path / "mine.toml")
+    (tmp_path / "s.toml").write_text('[corner]\nfile = "mine.toml"\n')
+    s = study.load(tmp_path / "s.toml")
+    assert s.corner().name == "lunar-rover"
+    (tmp_path / "t.toml").write_text('[corner]\nfile = "nope.toml"\n')
+    with pytest.raises(InputError, match=r"corner\.file"):
+        study.load(tmp_path / "t.toml")
+
+
+def test_constraints_can_be_removed_changed_and_added() -> None:
+    data = _data()
+    data["constraints"]["Tx"] = False
+    data["constraints"]["Ts"] = [-2.0, "none"]
+    data["constraints"]["Cs+Km"] = ["none", 0.0]
+    s = study.parse(data)
+    names = {c.name: c for c in s.constraints}
+    assert "Tx" not in names
+    assert (names["Ts"].lower, names["Ts"].upper) == (-2.0, None)
+    assert names["Cs+Km"].expression == "Cs + Km" and names["Cs+Km"].upper == 0.0
