@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from hardpoint import __version__
 from hardpoint.errors import HardpointError
 
-COMMANDS: tuple[str, ...] = ("presets", "sweep", "sensitivity", "fit", "wear")
+COMMANDS: tuple[str, ...] = ("presets", "sweep", "sensitivity", "fit", "wear", "drive")
 """Sub-command modules of :mod:`hardpoint.cli`, in the order ``--help`` lists them."""
 
 
