@@ -65,3 +65,18 @@ def test_presets_lists_both(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["presets"]) == 0
     out = capsys.readouterr().out
     assert "lunar-rover " in out and "lunar-rover-published-opt" in out
+
+
+def test_outputs_get_the_usual_file_mode(tmp_path: Path) -> None:
+    import os
+
+    from hardpoint.files import write_text
+
+    mask = os.umask(0o022)
+    try:
+        path = write_text(tmp_path / "x.txt", "hello")
+    finally:
+        os.umask(mask)
+    assert path.read_text() == "hello"
+    assert (path.stat().st_mode & 0o777) == 0o644
+    assert [p.name for p in tmp_path.iterdir()] == ["x.txt"]  # no temporary left behind
