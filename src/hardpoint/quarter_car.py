@@ -355,6 +355,45 @@ def natural_frequencies(qc: QuarterCar) -> NaturalFrequencies:
                               kw * kt / (kw + kt))
 
 
+@dataclass(frozen=True)
+class DampingRatios:
+    """Damping ratios of the linearised two-mass model's modes (from its eigenvalues).
+
+    Attributes
+    ----------
+    body, wheel : ndarray, shape (n_designs,)
+        Damping ratio of the body and the wheel-hop mode, - (1 = critical; a mode that is
+        overdamped reports the ratio of its slower real root pair).
+    """
+
+    body: FloatArray
+    wheel: FloatArray
+
+
+def damping_ratios(qc: QuarterCar) -> DampingRatios:
+    """Damping ratios of the linear model about the design position (tyre on the ground).
+
+    The state matrix of ``[z_s, z_u, v_s, v_u]`` with the wheel rate and damping at the
+    design position, the tyre rate and the tyre damping; ``zeta = -Re(s) / |s|`` of each
+    complex pair, ordered by frequency.
+    """
+    kw, cw = qc.wheel_rate_n_per_m, qc.wheel_damping_n_s_per_m
+    kt, ct = qc.tyre_n_per_m, qc.tyre_damping_n_s_per_m
+    ms, mu = qc.sprung_mass_kg, qc.unsprung_mass_kg
+    body = np.empty(qc.n_designs)
+    wheel = np.empty(qc.n_designs)
+    for d in range(qc.n_designs):
+        k = np.array([[kw[d], -kw[d]], [-kw[d], kw[d] + kt]])
+        c = np.array([[cw[d], -cw[d]], [-cw[d], cw[d] + ct]])
+        minv = np.diag([1.0 / ms, 1.0 / mu])
+        a = np.block([[np.zeros((2, 2)), np.eye(2)], [-minv @ k, -minv @ c]])
+        s = np.linalg.eigvals(a)
+        s = s[np.argsort(np.abs(s))]
+        zeta = -s.real / np.abs(s)
+        body[d], wheel[d] = zeta[0], zeta[-1]
+    return DampingRatios(body, wheel)
+
+
 # ====================================================================== the compiled model
 
 
@@ -817,9 +856,11 @@ __all__ = [
     "CHANNELS",
     "DEFAULT_DT_S",
     "DEFAULT_STOP_N_PER_M",
+    "DampingRatios",
     "NaturalFrequencies",
     "QuarterCar",
     "Simulation",
+    "damping_ratios",
     "forces",
     "natural_frequencies",
     "simulate",

@@ -1,0 +1,347 @@
+"""Quarter car: natural frequencies, static equilibrium, RK4 against solve_ivp with lift-off
+and touch-down events, vectorisation and bad input."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from scipy.integrate import solve_ivp
+
+from hardpoint import quarter_car as qcar
+from hardpoint.corner_file import load_preset
+from hardpoint.errors import InputError
+
+TRAVEL = np.linspace(-120.0, 120.0, 241)
+LUNAR = load_preset("lunar-rover")
+
+
+def lunar(mr: float | np.ndarray = 0.6, **kw: object) -> qcar.QuarterCar:
+    table = np.broadcast_to(np.asarray(mr, dtype=float), TRAVEL.shape)
+    return qcar.QuarterCar.from_corner(LUNAR, TRAVEL, table, **kw)  # type: ignore[arg-type]
+
+
+def flat(length_m: float, dx: float = 0.01) -> np.ndarray:
+    return np.zeros(round(length_m / dx) + 1)
+
+
+def zero_crossing_period(t: np.ndarray, y: np.ndarray) -> float:
+    s = np.signbit(y)
+    i = np.flatnonzero(s[1:] != s[:-1])
+    tc = t[i] - y[i] * (t[i + 1] - t[i]) / (y[i + 1] - y[i])
+    return 2.0 * float(np.mean(np.diff(tc)))
+
+
+def test_preset_quarter_car_data() -> None:
+    qc = lunar()
+    assert qc.sprung_mass_kg == pytest.approx(455.0)
+    assert qc.unsprung_mass_kg == pytest.approx(45.0)
+    assert qc.corner_load_n == pytest.approx(LUNAR.vehicle.corner_load_n) == pytest.approx(810.0)
+    assert qc.spring_n_per_m == pytest.approx(180e3)
+    assert qc.tyre_n_per_m == pytest.approx(16500.0)
+    assert qc.preload_n[0] == pytest.approx(455.0 * 1.62 / 0.6)
+    assert qc.wheel_rate_n_per_m[0] == pytest.approx(180e3 * 0.36)
+    assert qc.wheel_damping_n_s_per_m[0] == pytest.approx(3500.0 * 0.36)
+    assert qc.static_tyre_deflection_m == pytest.approx(810.0 / 16500.0)
+    assert (qc.bump_stop_mm, qc.rebound_stop_mm) == (120.0, -120.0)
+
+
+@pytest.mark.parametrize("mode", ["body", "wheel"])
+def test_linear_model_oscillates_at_the_closed_form_natural_frequencies(mode: str) -> None:
+    # undamped, constant motion ratio, small amplitude: the model is exactly linear
+    qc = lunar(0.6, damper_n_s_per_m=0.0)
+    nf = qcar.natural_frequencies(qc)
+    kw, kt, ms, mu = 180e3 * 0.36, 16500.0, 455.0, 45.0
+    # textbook two-mass values
+    b = (kw + kt) / mu + kw / ms
+    w2 = 0.5 * (b - math.sqrt(b * b - 4 * kw * kt / (ms * mu))), \
+        0.5 * (b + math.sqrt(b * b - 4 * kw * kt / (ms * mu)))
+    assert nf.body_hz[0] == pytest.approx(math.sqrt(w2[0]) / (2 * math.pi), rel=1e-12)
+    assert nf.wheel_hz[0] == pytest.approx(math.sqrt(w2[1]) / (2 * math.pi), rel=1e-12)
+    f = nf.body_hz[0] if mode == "body" else nf.wheel_hz[0]
+    w_sq = (2 * math.pi * f) ** 2
+    ratio = (kw - ms * w_sq) / kw          # mode shape z_u / z_s from the body equation
+    amp = 1e-3 / max(1.0, abs(ratio))
+    periods = 20.0
+    duration = periods / f
+    sim = qcar.simulate(qc, flat(duration * 1.0 + 1.0), 0.01, 1.0, duration,
+                        record_every=1, initial_offset=(amp, 0.0, amp * ratio, 0.0))
+    t = sim.record_time_s
+    zs = sim.channel("body_m")[0, 0, 0]
+    assert zero_crossing_period(t, zs) == pytest.approx(1.0 / f, rel=1e-5)
+    # a pure mode: the other mode is absent, so the amplitude stays put
+    assert np.max(np.abs(zs)) == pytest.approx(amp, rel=1e-4)
+
+
+def test_natural_frequencies_include_the_geometric_stiffness() -> None:
+    # a rising motion ratio: check the closed form against the eigenvalues of the
+    # numerically linearised forces of the model itself
+    mr = 0.55 + 0.5e-3 * TRAVEL               # 0.5 per metre of travel
+    qc = lunar(mr, damper_n_s_per_m=0.0)
+    nf = qcar.natural_frequencies(qc)
+    assert qc.wheel_rate_n_per_m[0] == pytest.approx(180e3 * 0.55**2 + qc.preload_n[0] * 0.5)
+    h = 1e-6
+    k = np.zeros((2, 2))
+    for j in range(2):
+        state = np.zeros(4)
+        state[2 * j] = h
+        plus = qcar.forces(qc, state, 0.0, 0.0)
+        state[2 * j] = -h
+        minus = qcar.forces(qc, state, 0.0, 0.0)
+        dfs = (plus["suspension_n"] - minus["suspension_n"]) / (2 * h)
+        dfz = (plus["tyre_load_n"] - minus["tyre_load_n"]) / (2 * h)
+        k[0, j] = -dfs                       # body: m_s a_s = F_susp - m_s g
+        k[1, j] = -(dfz - dfs)               # wheel: m_u a_u = F_z - F_susp - m_u g
+    m = np.diag([qc.sprung_mass_kg, qc.unsprung_mass_kg])
+    w2 = np.sort(np.linalg.eigvals(np.linalg.solve(m, k)).real)
+    assert_allclose(np.sqrt(w2) / (2 * math.pi), [nf.body_hz[0], nf.wheel_hz[0]], rtol=1e-6)
+
+
+def test_start_at_equilibrium_stays_there_with_the_corner_weight() -> None:
+    qc = lunar(np.linspace(0.5, 0.56, TRAVEL.size))
+    sim = qcar.simulate(qc, flat(30.0), 0.01, 2.0, 20.0)
+    fz = sim.channel("tyre_load_n")[0, 0, 0]
+    travel = sim.travel_m[0, 0, 0]
+    assert_allclose(fz, LUNAR.vehicle.corner_load_n, rtol=1e-12)
+    assert np.max(np.abs(travel)) < 1e-12
+
+
+def test_flat_road_settles_at_static_equilibrium_after_a_drop() -> None:
+    # dropped 80 mm with the suspension 30 mm extended: the wheel leaves the ground and the
+    # spring unseats, then everything settles on the corner weight at the design position
+    # (the lunar body mode has ~1 % damping: the soft tyre carries most of its motion, so
+    # the drive must last a few hundred seconds)
+    qc = lunar(np.linspace(0.5, 0.56, TRAVEL.size))
+    assert qcar.damping_ratios(qc).body[0] < 0.02
+    sim = qcar.simulate(qc, flat(810.0), 0.01, 2.0, 800.0,
+                        initial_offset=(0.08, 0.0, 0.05, 0.0))
+    assert sim.stat("liftoffs")[0, 0, 0] >= 1
+    assert sim.stat("unseated_samples")[0, 0, 0] > 0
+    final = qcar.forces(qc, sim.final_state[0, 0, 0], 0.0, 0.0)
+    assert final["tyre_load_n"] == pytest.approx(LUNAR.vehicle.corner_load_n, rel=1e-6)
+    assert abs(final["travel_m"]) < 1e-6
+    assert final["suspension_n"] == pytest.approx(455.0 * 1.62, rel=1e-6)
+
+
+def test_undamped_bounce_conserves_energy() -> None:
+    # no damper anywhere: a drop onto a flat road bounces without losing energy
+    qc = lunar(0.6, damper_n_s_per_m=0.0, stop_damping_n_s_per_m=0.0, spring_can_pull=True)
+    sim = qcar.simulate(qc, flat(60.0), 0.01, 1.0, 30.0, record_every=1,
+                        initial_offset=(0.1, 0.0, 0.1, 0.0))
+    ms, mu, g = 455.0, 45.0, 1.62
+    kt, kw, d0 = 16500.0, 180e3 * 0.36, 810.0 / 16500.0
+    zs, zu = sim.channel("body_m")[0, 0, 0], sim.channel("wheel_m")[0, 0, 0]
+    vs, vu = sim.channel("body_m_s")[0, 0, 0], sim.channel("wheel_m_s")[0, 0, 0]
+    x = zu - zs
+    f0 = 455.0 * 1.62 / 0.6
+    delta = np.maximum(d0 - zu, 0.0)
+    energy = (0.5 * ms * vs**2 + 0.5 * mu * vu**2 + ms * g * zs + mu * g * zu
+              + f0 * 0.6 * x + 0.5 * kw * x**2 + 0.5 * kt * delta**2)
+    assert sim.stat("liftoffs")[0, 0, 0] >= 2
+    # RK4 is 4th order between the contact kinks and loses a little at each crossing
+    assert np.ptp(energy) < 1e-4 * (ms + mu) * g * 0.1
+
+
+def _reference(qc: qcar.QuarterCar, road, road_slope, speed: float, t_end: float,
+               state0: np.ndarray):  # type: ignore[no-untyped-def]
+    """An independent solve_ivp integration of the same equations, restarted at every kink
+    of the force law (tyre contact, tyre damping limit, spring seat). The motion-ratio
+    table must be linear, ``MR(x) = a + b x``.
+
+    Returns a function t -> states (4, n) from the dense output, and the event times.
+    """
+    ms, mu, g = qc.sprung_mass_kg, qc.unsprung_mass_kg, qc.gravity_m_s2
+    k, c, kt, ct = (qc.spring_n_per_m, qc.damper_n_s_per_m, qc.tyre_n_per_m,
+                    qc.tyre_damping_n_s_per_m)
+    a = float(np.interp(0.0, qc.travel_mm, qc.motion_ratio[0]))
+    b = float((qc.motion_ratio[0, 1] - qc.motion_ratio[0, 0])
+              / ((qc.travel_mm[1] - qc.travel_mm[0]) * 1e-3))
+    f0 = ms * g / a                        # preload for the design ride height
+    d0 = (ms + mu) * g / kt                # static tyre deflection
+
+    def spring(x: float) -> float:         # along the damper axis, compression int MR dx
+        return f0 + k * (a * x + 0.5 * b * x * x)
+
+    def tyre_linear(t: float, y: np.ndarray) -> float:
+        pos = speed * t
+        return kt * (d0 + road(pos) - y[2]) + ct * (speed * road_slope(pos) - y[3])
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        zs, vs, zu, vu = y
+        x, xd = zu - zs, vu - vs
+        mr = a + b * x
+        fsus = mr * max(spring(x), 0.0) + c * mr * mr * xd
+        delta = d0 + road(speed * t) - zu
+        fz = max(tyre_linear(t, y), 0.0) if delta > 0.0 else 0.0
+        return [vs, (fsus - ms * g) / ms, vu, (fz - fsus - mu * g) / mu]
+
+    def ev_delta(t: float, y: np.ndarray) -> float:
+        return d0 + road(speed * t) - y[2]
+
+    def ev_tyre(t: float, y: np.ndarray) -> float:
+        return tyre_linear(t, y)
+
+    def ev_spring(t: float, y: np.ndarray) -> float:
+        return spring(y[2] - y[0])
+
+    events = [ev_delta, ev_tyre, ev_spring]
+    for e in events:
+        e.terminal = True  # type: ignore[attr-defined]
+    pieces, kinks = [], []
+    t0, y0 = 0.0, np.asarray(state0, dtype=float)
+    def rk4(t: float, y: np.ndarray, h: float) -> np.ndarray:
+        k1 = np.asarray(rhs(t, y))
+        k2 = np.asarray(rhs(t + h / 2, y + h / 2 * k1))
+        k3 = np.asarray(rhs(t + h / 2, y + h / 2 * k2))
+        k4 = np.asarray(rhs(t + h, y + h * k3))
+        return y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+    eps = 1e-7
+    for _ in range(1000):
+        sol = solve_ivp(rhs, (t0, t_end), y0, method="DOP853", rtol=1e-11, atol=1e-13,
+                        max_step=5e-3, events=events, dense_output=True)
+        assert sol.success
+        te = float(sol.t[-1])
+        pieces.append((t0, te, sol.sol))
+        if sol.status != 1:
+            break
+        # a grazing contact re-triggers at the restart: step further past it
+        eps = eps * 10.0 if te - t0 < 1e-10 else 1e-7
+        if te - t0 >= 1e-10:
+            kinks.append(te)
+        y0 = rk4(te, sol.sol(te), eps)     # bridge the kink with one tiny RK4 step
+        t0 = te + eps
+    else:
+        raise AssertionError("too many events")
+
+    def states(t: np.ndarray) -> np.ndarray:
+        out = np.empty((4, t.size))
+        for lo, hi, f in pieces:
+            sel = (t >= lo) & (t <= hi)
+            out[:, sel] = f(t[sel])
+        return out
+
+    return states, kinks
+
+
+@pytest.mark.parametrize("tyre_damping", [0.0, 300.0])
+def test_rk4_matches_solve_ivp_with_liftoff_and_touchdown_events(tyre_damping: float) -> None:
+    # a smooth 0.12 m, 1.5 m long bump at 10 km/h throws the lunar wheel off the ground
+    speed = 10.0 / 3.6
+    height, length, start = 0.12, 1.5, 1.0
+
+    def road(x: float | np.ndarray) -> float | np.ndarray:
+        u = np.clip((np.asarray(x) - start) / length, 0.0, 1.0)
+        return height * np.sin(np.pi * u) ** 4
+
+    def road_slope(x: float | np.ndarray) -> float | np.ndarray:
+        u = np.clip((np.asarray(x) - start) / length, 0.0, 1.0)
+        return height * 4 * np.sin(np.pi * u) ** 3 * np.cos(np.pi * u) * np.pi / length
+
+    mr = 0.5 + 0.3e-3 * TRAVEL                # a linear table: no kinks inside
+    qc = lunar(mr, tyre_damping_n_s_per_m=tyre_damping)
+    dx = 5e-4
+    x = np.arange(0.0, 12.0, dx)
+    t_end = 10.0 / speed
+    sim = qcar.simulate(qc, road(x), dx, speed, 10.0, record_every=1)
+    t_rk = sim.record_time_s
+    fz_rk = sim.channel("tyre_load_n")[0, 0, 0]
+    travel_rk = sim.travel_m[0, 0, 0]
+    states, kinks = _reference(qc, lambda p: float(road(p)), lambda p: float(road_slope(p)),
+                               speed, t_end, np.zeros(4))
+    # the drive must really lose contact, and the travel must stay off the stops
+    airborne = fz_rk <= 0.0
+    assert airborne.sum() * 1e-3 > 0.1
+    takeoffs = np.flatnonzero(~airborne[:-1] & airborne[1:])
+    landings = np.flatnonzero(airborne[:-1] & ~airborne[1:])
+    assert takeoffs.size >= 1 and landings.size >= 1
+    assert np.max(np.abs(travel_rk)) < 0.12
+    y_ref = states(t_rk)
+    # RK4 at 1 ms across the kinks against the event-located reference: within 0.1 mm
+    # on a 120 mm bump, and the same lift-off and touch-down instants within one step
+    err_travel = np.max(np.abs((y_ref[2] - y_ref[0]) - travel_rk))
+    err_body = np.max(np.abs(y_ref[0] - sim.channel("body_m")[0, 0, 0]))
+    err_wheel_speed = np.max(np.abs(y_ref[3] - sim.channel("wheel_m_s")[0, 0, 0]))
+    assert err_travel < 1e-4
+    assert err_body < 1e-4
+    assert err_wheel_speed < 1e-2
+    for i in np.concatenate([takeoffs, landings]):
+        assert min(abs(t_rk[i] + 0.5e-3 - tk) for tk in kinks) < 1.5e-3
+
+
+def test_lanes_equal_single_runs() -> None:
+    rng = np.random.default_rng(0)
+    profiles = np.cumsum(rng.normal(0, 2e-3, (2, 3001)), axis=1)
+    mr = np.stack([np.full(TRAVEL.size, 0.55), np.linspace(0.5, 0.6, TRAVEL.size)])
+    qc = lunar(0.55)
+    qc2 = qcar.QuarterCar.from_corner(LUNAR, TRAVEL, mr)
+    speeds = np.array([2.0, 3.0])
+    batch = qcar.simulate(qc2, profiles, 0.01, speeds, 25.0, record_every=7, chunk_s=0.3)
+    for d in range(2):
+        one = qcar.QuarterCar.from_corner(LUNAR, TRAVEL, mr[d])
+        for p in range(2):
+            for v in range(2):
+                single = qcar.simulate(one, profiles[p], 0.01, speeds[v], 25.0, record_every=7)
+                assert_allclose(batch.stats[d, p, v], single.stats[0, 0, 0], rtol=1e-12)
+                n = single.record.shape[-1]
+                assert_allclose(batch.record[d, p, v, :, :n], single.record[0, 0, 0])
+                assert np.all(np.isnan(batch.record[d, p, v, :, n:]))
+    assert qc.n_designs == 1
+    assert batch.steps[0, 0, 0] == math.ceil(25.0 / (2.0 * 1e-3))
+
+
+def test_progress_reports_completion() -> None:
+    seen: list[float] = []
+    qcar.simulate(lunar(), flat(10.0), 0.01, 2.0, 8.0, chunk_s=1.0, progress=seen.append)
+    assert seen[-1] == pytest.approx(1.0)
+    assert len(seen) == 4
+    assert seen == sorted(seen)
+
+
+@pytest.mark.parametrize(("kwargs", "key"), [
+    ({"sprung_mass_kg": -1.0}, "sprung_mass_kg"),
+    ({"unsprung_mass_kg": 0.0}, "unsprung_mass_kg"),
+    ({"damper_n_s_per_m": -5.0}, "damper_n_s_per_m"),
+    ({"tyre_n_per_m": float("nan")}, "tyre_n_per_m"),
+    ({"bump_stop_mm": -3.0}, "bump_stop_mm"),
+    ({"rebound_stop_mm": 5.0}, "rebound_stop_mm"),
+    ({"tyre_bottoming_mm": 0.0}, "tyre_bottoming_mm"),
+])
+def test_bad_parameters_name_the_key(kwargs: dict[str, float], key: str) -> None:
+    with pytest.raises(InputError) as err:
+        lunar(0.6, **kwargs)
+    assert err.value.key == key
+
+
+def test_bad_tables_and_drives() -> None:
+    with pytest.raises(InputError, match=r"motion_ratio\[0, 5\]"):
+        mr = np.full(TRAVEL.size, 0.6)
+        mr[5] = -0.1
+        lunar(mr)
+    with pytest.raises(InputError, match="design position"):
+        qcar.QuarterCar.from_corner(LUNAR, np.linspace(10, 50, 5), np.full(5, 0.5))
+    with pytest.raises(InputError, match="strictly increasing"):
+        qcar.QuarterCar.from_corner(LUNAR, [-1.0, 1.0, 0.5], [0.5, 0.5, 0.5])
+    with pytest.raises(InputError, match="shape"):
+        qcar.QuarterCar.from_corner(LUNAR, TRAVEL, np.full(7, 0.5))
+    qc = lunar()
+    with pytest.raises(InputError, match="past the profile"):
+        qcar.simulate(qc, flat(10.0), 0.01, 2.0, 20.0)
+    with pytest.raises(InputError, match="speeds_m_s"):
+        qcar.simulate(qc, flat(10.0), 0.01, [2.0, -1.0], 5.0)
+    with pytest.raises(InputError, match="record_every"):
+        qcar.simulate(qc, flat(10.0), 0.01, 2.0, 5.0, record_every=0)
+    with pytest.raises(InputError, match="profiles_m"):
+        qcar.simulate(qc, np.full(100, np.nan), 0.01, 2.0, 0.5)
+
+
+def test_non_uniform_table_is_resampled_exactly() -> None:
+    travel = np.array([-120.0, -40.0, 0.0, 20.0, 120.0])
+    mr = 0.5 + 1e-3 * travel                 # linear: resampling keeps it exact
+    qc = qcar.QuarterCar.from_corner(LUNAR, travel, mr)
+    steps = np.diff(qc.travel_mm)
+    assert_allclose(steps, steps[0])
+    assert_allclose(qc.motion_ratio_at([-100.0, 10.0, 77.0])[0], 0.5 + 1e-3 * np.array(
+        [-100.0, 10.0, 77.0]))
