@@ -201,6 +201,7 @@ class Drive:
         spec = self.profiles[0].spec
         qc = self.quarter_car
         nf = qcar.natural_frequencies(qc)
+        zeta = qcar.damping_ratios(qc)
         return {
             "terrain": _spec_dict(spec),
             "terrain_g0_m3": spec.background_g0_m3,
@@ -232,6 +233,8 @@ class Drive:
                 "wheel_damping_n_s_per_m": [float(x) for x in qc.wheel_damping_n_s_per_m],
                 "body_hz": [float(x) for x in nf.body_hz],
                 "wheel_hop_hz": [float(x) for x in nf.wheel_hz],
+                "body_damping_ratio": [float(x) for x in zeta.body],
+                "wheel_hop_damping_ratio": [float(x) for x in zeta.wheel],
             },
             "assumptions": [
                 "constant forward speed; the wheel follows the envelope of a rigid wheel of "
