@@ -1,0 +1,87 @@
+"""``hardpoint drive`` end to end."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from hardpoint.cli import COMMANDS, main
+from hardpoint.drive import METRICS
+
+REQUIRED = ("contact_loss_fraction", "liftoffs_per_km", "dlc", "travel_rms_mm", "travel_max_mm",
+            "mean_tyre_load_n", "wear_per_km_j", "weighted_wear_nmm")
+FIGURES = ("profile.png", "psd.png", "history.png", "histograms.png", "wear.png")
+
+
+def test_drive_writes_json_csv_and_figures(tmp_path: Path,
+                                           capsys: pytest.CaptureFixture[str]) -> None:
+    assert "drive" in COMMANDS
+    args = ["drive", "--preset", "lunar-rover", "--terrain", "d", "--speed-kmh", "8",
+            "--distance-km", "0.2", "--seed", "3", "--out", str(tmp_path)]
+    assert main(args) == 0
+    data = json.loads((tmp_path / "drive.json").read_text())
+    for key in REQUIRED:
+        assert math.isfinite(data[key]), key
+    assert set(METRICS) <= set(data)
+    assert data["corner"] == "lunar-rover"
+    s = data["settings"]
+    assert s["speeds_kmh"] == [8.0] and s["distance_km"] == 0.2 and s["seeds"] == [3]
+    assert s["terrain"]["terrain_class"] == "D"
+    assert s["quarter_car"]["corner_load_n"] == pytest.approx(810.0)
+    assert data["terrain"]["craters_crossed"] >= 0
+    assert sum(data["histograms"]["travel_mm"]["share"]) == pytest.approx(1.0)
+    table = pd.read_csv(tmp_path / "drive.csv")
+    assert {"distance_m", "travel_mm", "tyre_load_n", "camber_deg", "toe_deg"} <= set(table)
+    assert table["distance_m"].iloc[-1] == pytest.approx(200.0, abs=0.5)
+    assert table["distance_m"].diff().iloc[1:].between(0.05, 0.15).all()
+    for name in FIGURES:
+        assert (tmp_path / name).stat().st_size > 5_000, name
+    out = capsys.readouterr().out
+    assert "contact_loss_fraction" in out and "wrote" in out
+    # the same seed gives the same drive
+    again = tmp_path / "again"
+    assert main([*args[:-1], str(again)]) == 0
+    assert json.loads((again / "drive.json").read_text())["dlc"] == data["dlc"]
+
+
+def test_drive_compare_on_the_same_terrain(tmp_path: Path) -> None:
+    assert main(["drive", "--preset", "lunar-rover", "--distance-km", "0.1", "--no-craters",
+                 "--compare", "lunar-rover-published-opt", "--tyre-damping", "200",
+                 "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "drive.json").read_text())
+    cmp = data["compare"]
+    assert cmp["corner"] == "lunar-rover-published-opt"
+    for key in REQUIRED:
+        assert math.isfinite(cmp[key]), key
+    a, b = data["weighted_wear_nmm"], cmp["weighted_wear_nmm"]
+    assert cmp["change_percent"]["weighted_wear_nmm"] == pytest.approx(100 * (b - a) / a)
+    assert data["settings"]["terrain"]["craters"] is None
+    assert data["terrain"]["craters_crossed"] == 0
+    assert data["settings"]["quarter_car"]["tyre_damping_n_s_per_m"] == 200.0
+
+
+@pytest.mark.parametrize(("args", "needle"), [
+    (["--terrain", "Z"], "--terrain = 'Z'"),
+    (["--speed-kmh", "0"], "--speed-kmh = 0.0"),
+    (["--distance-km", "-1"], "--distance-km = -1.0"),
+    (["--tyre-damping", "-3"], "--tyre-damping = -3.0"),
+    (["--compare", "no-such-corner"], "--compare = 'no-such-corner'"),
+])
+def test_drive_bad_arguments_exit_2_with_the_key(args: list[str], needle: str,
+                                                 capsys: pytest.CaptureFixture[str],
+                                                 tmp_path: Path) -> None:
+    code = main(["drive", "--preset", "lunar-rover", "--out", str(tmp_path),
+                 "--distance-km", "0.01", *args])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "hardpoint drive: error: command line:" in err
+    assert needle in err
+
+
+def test_drive_needs_a_corner(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["drive", "--distance-km", "0.01"]) == 2
+    assert "FILE" in capsys.readouterr().err
