@@ -51,7 +51,7 @@ from pymoo.operators.mutation.pm import PM
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 from pymoo.operators.selection.tournament import TournamentSelection
 
-from hardpoint.constraints import DEFAULT_CONSTRAINTS, ConstraintSet
+from hardpoint.constraints import DEFAULT_CONSTRAINTS, ConstraintSet, parse_expression
 from hardpoint.corner import Corner
 from hardpoint.design_variables import DEFAULT_HALF_RANGE_MM, DesignSpace
 from hardpoint.errors import InputError
@@ -66,8 +66,9 @@ BoolArray = npt.NDArray[np.bool_]
 PENALTY = 1.0e3
 """Objective value and normalised violation given to a design that cannot assemble."""
 
-OBJECTIVES: tuple[str, str] = ("Cx-Cs", "Tx-Ts")
-"""Objective names: f1 = Cx - Cs (camber change, deg), f2 = Tx - Ts (toe change, deg)."""
+OBJECTIVES: tuple[str, str] = ("Cx - Cs", "Tx - Ts")
+"""Default objectives, both minimised: f1 = Cx - Cs (camber change over the stroke, deg) and
+f2 = Tx - Ts (toe change, deg). Any sums/differences of responses may be given instead."""
 
 DEFAULT_WEIGHTS: tuple[float, float] = (1.0, 1.5)
 """Decision weights of the normalised objectives (camber, toe)."""
@@ -542,20 +543,27 @@ class SurrogateModel:
         return _finalise(predicted, np.ones(X.shape[0], dtype=bool), (None,) * X.shape[0])
 
 
-def objectives(responses: Mapping[str, npt.ArrayLike]) -> FloatArray:
-    """f1 = Cx - Cs (camber change, deg) and f2 = Tx - Ts (toe change, deg): shape (n, 2)."""
-    r = {k: np.asarray(v, dtype=np.float64) for k, v in responses.items()}
-    return np.column_stack([r["Cx"] - r["Cs"], r["Tx"] - r["Ts"]])
+def objectives(responses: Mapping[str, npt.ArrayLike],
+               expressions: Sequence[str] = OBJECTIVES) -> FloatArray:
+    """Objective values, shape (n, len(expressions)); default f1 = Cx - Cs (camber change,
+    deg) and f2 = Tx - Ts (toe change, deg)."""
+    cols = []
+    for text in expressions:
+        terms = parse_expression(text, source="objectives")
+        cols.append(np.sum([c * np.asarray(responses[name], dtype=np.float64)
+                            for name, c in terms.items()], axis=0))
+    return np.column_stack(cols)
 
 
-def penalised(output: ModelOutput, constraints: ConstraintSet) -> tuple[FloatArray, FloatArray]:
-    """Objectives (n, 2) and normalised constraints (n, n_g + 1) of a model output.
+def penalised(output: ModelOutput, constraints: ConstraintSet,
+              expressions: Sequence[str] = OBJECTIVES) -> tuple[FloatArray, FloatArray]:
+    """Objectives (n, n_obj) and normalised constraints (n, n_g + 1) of a model output.
 
     The last column of G is the assembly constraint: 0 when the design assembles,
     :data:`PENALTY` when it does not. A failed design also gets :data:`PENALTY` in every
     objective and every other constraint, so it is always worse than an assembling design.
     """
-    F = objectives(output.responses)
+    F = objectives(output.responses, expressions)
     G = constraints.g(output.responses)
     bad = ~output.ok
     F[bad] = PENALTY
@@ -624,8 +632,8 @@ class OptimizationResult:
     X : ndarray, shape (n, n_var)
         The Pareto designs (coordinates, mm), or the one least-violating design when no
         design is feasible.
-    F : ndarray, shape (n, 2)
-        Objectives f1 = Cx - Cs and f2 = Tx - Ts (deg), exact.
+    F : ndarray, shape (n, n_obj)
+        Objectives (default f1 = Cx - Cs and f2 = Tx - Ts, deg), exact.
     G : ndarray, shape (n, n_g + 1)
         Normalised constraints (``g_names``; the last is assembly), exact.
     CV : ndarray, shape (n,)
@@ -644,9 +652,11 @@ class OptimizationResult:
         One line on how the chosen design was picked.
     baseline : Corner
     baseline_responses : dict of str to float
-    baseline_F : ndarray, shape (2,)
+    baseline_F : ndarray, shape (n_obj,)
     constraints : ConstraintSet
     g_names : tuple of str
+    objectives : tuple of str
+        The objective expressions, the columns of ``F``.
     weights : tuple of float
     mode : {"exact", "surrogate"}
     seed, pop_size, n_gen, n_eval : int
@@ -674,6 +684,7 @@ class OptimizationResult:
     baseline_F: FloatArray
     constraints: ConstraintSet
     g_names: tuple[str, ...]
+    objectives: tuple[str, ...]
     weights: tuple[float, ...]
     mode: str
     seed: int
@@ -709,8 +720,9 @@ class OptimizationResult:
                                         self.baseline_responses.items()})
 
 
-def _fingerprint(corner: Corner, space: DesignSpace, constraints: ConstraintSet, mode: str,
-                 travel_mm: FloatArray | None, model_id: str) -> dict[str, Any]:
+def _fingerprint(corner: Corner, space: DesignSpace, constraints: ConstraintSet,
+                 objectives_t: tuple[str, ...], mode: str, travel_mm: FloatArray | None,
+                 model_id: str) -> dict[str, Any]:
     return {
         "corner_points": np.array(corner.points),
         "variables": space.variables,
@@ -718,6 +730,7 @@ def _fingerprint(corner: Corner, space: DesignSpace, constraints: ConstraintSet,
         "constraints": tuple((c.name, c.expression, c.lower, c.upper, c.scale)
                              for c in constraints),
         "mode": mode,
+        "objectives": objectives_t,
         "travel_mm": None if travel_mm is None else np.asarray(travel_mm, dtype=np.float64),
         "model": model_id,
     }
@@ -729,6 +742,7 @@ def optimize(
     *,
     bound_mm: float | Mapping[str, float] = DEFAULT_HALF_RANGE_MM,
     constraints: ConstraintSet = DEFAULT_CONSTRAINTS,
+    objective_expressions: Sequence[str] = OBJECTIVES,
     weights: Sequence[float] = DEFAULT_WEIGHTS,
     mode: str = "exact",
     surrogate: ResponseModel | None = None,
@@ -758,8 +772,10 @@ def optimize(
         ignored when ``variables`` is a DesignSpace.
     constraints : ConstraintSet
         Default: the SPEC's constraints.
+    objective_expressions : sequence of str
+        Objectives to minimise, as response expressions; default ``("Cx - Cs", "Tx - Ts")``.
     weights : sequence of float
-        Decision weights of the normalised (f1, f2), default (1, 1.5).
+        Decision weights of the normalised objectives, default (1, 1.5) (camber, toe).
     mode : {"exact", "surrogate"}
         ``"exact"`` evaluates every individual with the kinematics; ``"surrogate"`` uses
         ``surrogate`` during the search and re-simulates the Pareto designs exactly.
@@ -796,18 +812,26 @@ def optimize(
         search: ResponseModel = surrogate
     else:
         search = exact
+    objective_expressions = tuple(objective_expressions)
+    if not objective_expressions:
+        raise InputError("optimisation", "objectives", (), "give at least one objective")
+    for text in objective_expressions:
+        parse_expression(text, source="objectives")
     weights_t = tuple(float(w) for w in weights)
-    compromise_index(np.zeros((1, 2)), weights_t)  # validates the weights before the run
+    # validates the weights before the run
+    compromise_index(np.zeros((1, len(objective_expressions))), weights_t)
     g_names = (*constraints.g_names, "assembly")
 
     def evaluate(X: FloatArray) -> tuple[FloatArray, FloatArray]:
-        return penalised(search(space.to_points(X)), constraints)
+        return penalised(search(space.to_points(X)), constraints, objective_expressions)
 
     run = minimize_nsga2(
-        evaluate, space.lower_mm, space.upper_mm, n_obj=2, n_constr=len(g_names),
+        evaluate, space.lower_mm, space.upper_mm, n_obj=len(objective_expressions),
+        n_constr=len(g_names),
         pop_size=pop_size, n_gen=n_gen, seed=seed, checkpoint_dir=checkpoint_dir,
         checkpoint_every=checkpoint_every, resume=resume,
-        fingerprint=_fingerprint(corner, space, constraints, mode, travel, model_id),
+        fingerprint=_fingerprint(corner, space, constraints, objective_expressions, mode,
+                                 travel, model_id),
         on_generation=on_generation, handle_interrupt=handle_interrupt,
     )
 
@@ -815,7 +839,7 @@ def optimize(
     X = run.X
     pts = np.concatenate([corner.points[None], space.to_points(X)])
     out = exact(pts)
-    F_all, G_all = penalised(out, constraints)
+    F_all, G_all = penalised(out, constraints, objective_expressions)
     base_r = {k: float(v[0]) for k, v in out.responses.items()}
     responses = {k: v[1:] for k, v in out.responses.items()}
     F, G = F_all[1:], G_all[1:]
@@ -839,15 +863,19 @@ def optimize(
         idx = np.flatnonzero(feasible)
         chosen = int(idx[compromise_index(F[idx], weights_t)])
         message = (f"compromise of {idx.size} feasible Pareto designs, weights "
-                   f"{', '.join(f'{w:g}' for w in weights_t)} on normalised (Cx-Cs, Tx-Ts)")
+                   f"{', '.join(f'{w:g}' for w in weights_t)} on the normalised "
+                   f"({', '.join(objective_expressions)})")
         any_feasible = True
     else:
         chosen = int(np.argmin(CV))
         any_feasible = False
         worst = [n for n, g in zip(g_names, G[chosen], strict=True) if g > 0.0]
-        what = "surrogate Pareto design is" if mode == "surrogate" and run.feasible.any() \
-            else "design was"
-        message = (f"no feasible {what} found (exactly); this is the least-violating design "
+        if mode == "surrogate" and run.feasible.any():
+            what = (f"none of the {len(X)} Pareto designs that are feasible on the surrogate "
+                    "is feasible when re-simulated exactly")
+        else:
+            what = "no feasible design was found"
+        message = (f"{what}; the chosen one is the least-violating design "
                    f"(violation {CV[chosen]:.4g}; violated: {', '.join(worst)})")
     if run.interrupted:
         message += f"; stopped after {run.n_gen} of {n_gen} generations"
@@ -859,7 +887,8 @@ def optimize(
         responses=responses, designs=designs, chosen=chosen, history=run.history,
         any_feasible=any_feasible, message=message, baseline=corner,
         baseline_responses=base_r, baseline_F=F_all[0], constraints=constraints,
-        g_names=g_names, weights=weights_t, mode=mode, seed=seed, pop_size=pop_size,
+        g_names=g_names, objectives=objective_expressions, weights=weights_t, mode=mode,
+        seed=seed, pop_size=pop_size,
         n_gen=run.n_gen, n_eval=run.n_eval, interrupted=run.interrupted,
         elapsed_s=run.elapsed_s, space=space, surrogate_responses=surrogate_responses,
         surrogate_error=surrogate_error, failure=out.failure[1:],

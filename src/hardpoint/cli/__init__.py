@@ -18,7 +18,8 @@ from collections.abc import Sequence
 from hardpoint import __version__
 from hardpoint.errors import HardpointError
 
-COMMANDS: tuple[str, ...] = ("presets", "sweep", "sensitivity", "fit", "wear", "drive")
+COMMANDS: tuple[str, ...] = ("presets", "sweep", "sensitivity", "fit", "wear", "drive",
+                             "optimize")
 """Sub-command modules of :mod:`hardpoint.cli`, in the order ``--help`` lists them."""
 
 
