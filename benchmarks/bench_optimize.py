@@ -1,0 +1,79 @@
+"""NSGA-II hardpoint optimisation: the default exact run on the lunar-rover preset.
+
+Run:  python benchmarks/bench_optimize.py [--variables selected|all|published|LIST]
+                                          [--pop 100] [--gen 200] [--seed 1] [--travel 241]
+
+As ``hardpoint optimize --preset lunar-rover`` does by default: the DOE selection of the
+variables (two-level main effects of the 24 coordinates, share > 5 % for camber or toe;
+timed separately), then NSGA-II in exact mode (every individual through the batch
+kinematics at ``--travel`` points over +/-120 mm, the whole population in one call per
+generation), the exact re-simulation of the Pareto set and the compromise decision
+(weights 1, 1.5). The numba compilation (or cache load) runs before the timing. The last
+line is ``seconds=<float> camber_change_reduction_pct=<float>
+toe_change_reduction_pct=<float> feasible=<bool> variables=<int> selection_seconds=<float>``
+with the reductions ``100 (1 - after / before)`` of f1 = Cx - Cs and f2 = Tx - Ts of the
+chosen design (the least-violating one when ``feasible=False``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from hardpoint.corner_file import load_preset
+from hardpoint.design_variables import DesignSpace, KinematicEvaluator
+from hardpoint.optimize import optimize, resolve_variables
+from hardpoint.responses import evaluate_points
+from hardpoint.sensitivity import doe_main_effects, select
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--variables", default="selected")
+    parser.add_argument("--pop", type=int, default=100)
+    parser.add_argument("--gen", type=int, default=200)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--travel", type=int, default=241)
+    args = parser.parse_args()
+
+    corner = load_preset("lunar-rover")
+    travel = np.linspace(-120.0, 120.0, args.travel)
+    evaluate_points(corner, corner.points[None], travel)  # compile / load the numba cache
+
+    t0 = time.perf_counter()
+    if args.variables == "selected":
+        full = DesignSpace.from_corner(corner)
+        selection = select(doe_main_effects(full, KinematicEvaluator(full, travel)),
+                           corner=corner.name)
+        space = DesignSpace.from_corner(corner, selection.variables)
+    else:
+        space = DesignSpace.from_corner(corner, resolve_variables(args.variables))
+    selection_s = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    result = optimize(corner, space, travel_mm=travel, pop_size=args.pop, n_gen=args.gen,
+                      seed=args.seed, handle_interrupt=False)
+    seconds = time.perf_counter() - t0
+
+    before, after = result.baseline_F, result.F[result.chosen]
+    reduction = 100.0 * (1.0 - after / before)
+    print(f"corner {corner.name}, {space.n_variables} variables ({args.variables}): "
+          f"{', '.join(space.variables)}")
+    print(f"NSGA-II exact: pop {args.pop}, {result.n_gen} generations, {result.n_eval} "
+          f"evaluations x {args.travel} travel points in {seconds:.2f} s "
+          f"({result.n_eval / seconds:.0f} designs/s); selection {selection_s:.2f} s")
+    print(result.message)
+    print(f"f1 = Cx - Cs: {before[0]:.4f} -> {after[0]:.4f} deg; "
+          f"f2 = Tx - Ts: {before[1]:.4f} -> {after[1]:.4f} deg")
+    for row in result.constraint_report():
+        flag = "ok" if row["satisfied"] else "VIOLATED"
+        print(f"  {row['name']:<6} {row['value']:>10.4f} {row['unit']:<4} {flag}")
+    print(f"seconds={seconds:.3f} camber_change_reduction_pct={reduction[0]:.2f} "
+          f"toe_change_reduction_pct={reduction[1]:.2f} feasible={result.any_feasible} "
+          f"variables={space.n_variables} selection_seconds={selection_s:.3f}")
+
+
+if __name__ == "__main__":
+    main()
