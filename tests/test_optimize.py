@@ -8,6 +8,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
 from numpy.testing import assert_allclose, assert_array_equal
 from scipy.optimize import brentq
 
@@ -163,6 +166,25 @@ def test_compromise_index_by_hand() -> None:
     for bad in ((1.0,), (-1.0, 1.0), (0.0, 0.0), (float("nan"), 1.0)):
         with pytest.raises(InputError, match="weights"):
             compromise_index(F, bad)
+
+
+@settings(max_examples=60, deadline=None)
+@given(F=hnp.arrays(np.float64, st.tuples(st.integers(1, 12), st.just(2)),
+                    elements=st.floats(-50.0, 50.0)),
+       w1=st.floats(0.1, 5.0), w2=st.floats(0.1, 5.0),
+       scale=st.tuples(st.floats(0.5, 20.0), st.floats(0.5, 20.0)),
+       shift=st.tuples(st.floats(-100.0, 100.0), st.floats(-100.0, 100.0)))
+def test_compromise_is_nondominated_and_scale_free(F, w1, w2, scale, shift) -> None:
+    i = compromise_index(F, (w1, w2))
+    dominated = np.all(F <= F[i], axis=1) & np.any(F < F[i], axis=1)
+    assert not dominated.any()
+    # min-max normalisation: changing the units or the origin of an objective changes nothing
+    G = F * np.array(scale) + np.array(shift)
+    j = compromise_index(G, (w1, w2))
+    lo, hi = F.min(axis=0), F.max(axis=0)
+    span = np.where(hi > lo, hi - lo, 1.0)
+    score = ((F - lo) / span) @ np.array([w1, w2])
+    assert score[j] == pytest.approx(score[i], abs=1e-9)
 
 
 def test_penalised_failed_designs_are_finite_and_worst() -> None:

@@ -79,7 +79,7 @@ PUBLISHED_VARIABLES: tuple[str, ...] = (
     "tierod_outer.y", "tierod_outer.z",
 )
 """The 13 coordinates changed by the published optimised lunar-rover corner (SPEC), in DV
-order; the fallback variable set when no sensitivity selection is given."""
+order (``variables="published"``)."""
 
 CHECKPOINT_NAME = "checkpoint.pkl"
 _CHECKPOINT_FORMAT = ("hardpoint-nsga2-checkpoint", 1)
@@ -738,7 +738,7 @@ def _fingerprint(corner: Corner, space: DesignSpace, constraints: ConstraintSet,
 
 def optimize(
     corner: Corner,
-    variables: str | Sequence[str] | DesignSpace = PUBLISHED_VARIABLES,
+    variables: str | Sequence[str] | DesignSpace,
     *,
     bound_mm: float | Mapping[str, float] = DEFAULT_HALF_RANGE_MM,
     constraints: ConstraintSet = DEFAULT_CONSTRAINTS,
