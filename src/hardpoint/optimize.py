@@ -42,14 +42,6 @@ from typing import Any, Protocol
 
 import numpy as np
 import numpy.typing as npt
-from pymoo.algorithms.moo.nsga2 import NSGA2, RankAndCrowding, binary_tournament
-from pymoo.config import Config
-from pymoo.core.problem import Problem
-from pymoo.core.termination import NoTermination
-from pymoo.operators.crossover.sbx import SBX
-from pymoo.operators.mutation.pm import PM
-from pymoo.operators.sampling.rnd import FloatRandomSampling
-from pymoo.operators.selection.tournament import TournamentSelection
 
 from hardpoint.constraints import DEFAULT_CONSTRAINTS, ConstraintSet, parse_expression
 from hardpoint.corner import Corner
@@ -57,8 +49,6 @@ from hardpoint.design_variables import DEFAULT_HALF_RANGE_MM, DesignSpace
 from hardpoint.errors import InputError
 from hardpoint.files import write_bytes
 from hardpoint.names import DESIGN_VARIABLES, RESPONSES, variable_index
-
-Config.warnings["not_compiled"] = False
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -163,20 +153,44 @@ class NSGA2Run:
         return self.CV <= 0.0
 
 
-class _BatchProblem(Problem):
-    """A pymoo problem that hands the whole population to one batched function."""
+def _batch_problem(function: BatchFunction, xl: FloatArray, xu: FloatArray, n_obj: int,
+                   n_constr: int) -> Any:
+    """A pymoo problem that hands the whole population to one batched function.
 
-    def __init__(self, function: BatchFunction, xl: FloatArray, xu: FloatArray,
-                 n_obj: int, n_constr: int) -> None:
-        super().__init__(n_var=len(xl), n_obj=n_obj, n_ieq_constr=n_constr, xl=xl, xu=xu,
-                         vtype=float)
-        self._function = function
+    pymoo is imported here, on first use, so that importing hardpoint stays light.
+    """
+    from pymoo.core.problem import Problem
 
-    def _evaluate(self, x: Any, out: Any, *args: Any, **kwargs: Any) -> None:
-        F, G = self._function(np.asarray(x, dtype=np.float64))
-        out["F"] = F
-        if self.n_ieq_constr:
-            out["G"] = G
+    class _BatchProblem(Problem):
+        def __init__(self) -> None:
+            super().__init__(n_var=len(xl), n_obj=n_obj, n_ieq_constr=n_constr, xl=xl, xu=xu,
+                             vtype=float)
+
+        def _evaluate(self, x: Any, out: Any, *args: Any, **kwargs: Any) -> None:
+            F, G = function(np.asarray(x, dtype=np.float64))
+            out["F"] = F
+            if n_constr:
+                out["G"] = G
+
+    return _BatchProblem()
+
+
+def _nsga2(pop_size: int, seed: int) -> Any:
+    """pymoo's NSGA-II with its standard operators, each a fresh instance."""
+    from pymoo.algorithms.moo.nsga2 import NSGA2, RankAndCrowding, binary_tournament
+    from pymoo.config import Config
+    from pymoo.operators.crossover.sbx import SBX
+    from pymoo.operators.mutation.pm import PM
+    from pymoo.operators.sampling.rnd import FloatRandomSampling
+    from pymoo.operators.selection.tournament import TournamentSelection
+
+    Config.warnings["not_compiled"] = False
+    return NSGA2(
+        pop_size=pop_size, sampling=FloatRandomSampling(),
+        selection=TournamentSelection(func_comp=binary_tournament),
+        crossover=SBX(eta=15, prob=0.9), mutation=PM(eta=20), survival=RankAndCrowding(),
+        eliminate_duplicates=True, seed=seed,
+    )
 
 
 class _NoStop:
@@ -215,7 +229,7 @@ class _StopFlag:
             signal.signal(signal.SIGINT, self._previous)
 
 
-def _record(algorithm: NSGA2, n_obj: int) -> GenerationRecord:
+def _record(algorithm: Any, n_obj: int) -> GenerationRecord:
     pop = algorithm.pop
     F, CV = pop.get("F"), pop.get("CV").ravel()
     feasible = CV <= 0.0
@@ -225,7 +239,7 @@ def _record(algorithm: NSGA2, n_obj: int) -> GenerationRecord:
                             n_feasible=int(feasible.sum()), min_cv=float(CV.min()), best_f=best)
 
 
-def _dump_state(algorithm: NSGA2, fingerprint: Mapping[str, Any],
+def _dump_state(algorithm: Any, fingerprint: Mapping[str, Any],
                 history: Sequence[GenerationRecord]) -> bytes:
     problem = algorithm.problem
     algorithm.problem = None
@@ -349,7 +363,7 @@ def minimize_nsga2(
     if resume and folder is None:
         raise InputError("optimisation", "resume", True, "needs a checkpoint folder")
 
-    problem = _BatchProblem(function, xl_a, xu_a, n_obj, n_constr)
+    problem = _batch_problem(function, xl_a, xu_a, n_obj, n_constr)
     history: list[GenerationRecord] = []
     resumed_from = 0
     if resume and folder is not None:
@@ -363,13 +377,9 @@ def minimize_nsga2(
             raise InputError("command line", "--gen", n_gen,
                              f"the checkpoint already holds {resumed_from} generations")
     else:
-        algorithm = NSGA2(
-            pop_size=int(pop_size), sampling=FloatRandomSampling(),
-            selection=TournamentSelection(func_comp=binary_tournament),
-            crossover=SBX(eta=15, prob=0.9), mutation=PM(eta=20), survival=RankAndCrowding(),
-            eliminate_duplicates=True,
-            seed=int(seed),
-        )
+        from pymoo.core.termination import NoTermination
+
+        algorithm = _nsga2(int(pop_size), int(seed))
         algorithm.setup(problem, termination=NoTermination(), verbose=False)
 
     def save() -> None:

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from hardpoint.optimize import OptimizationResult
-from hardpoint.sweep import Sweep
+if TYPE_CHECKING:
+    from hardpoint.optimize import OptimizationResult
+    from hardpoint.sweep import Sweep
 
 _KNOWN = {"Cx - Cs": "camber change over the stroke", "Tx - Ts": "toe change over the stroke"}
 
