@@ -377,3 +377,21 @@ def test_surrogate_mode_reports_only_exact_values(rover) -> None:
     with pytest.raises(InputError, match="not variables of the surrogate"):
         optimize(rover, ["lca_outer.z"], mode="surrogate", surrogate=surrogate, pop_size=8,
                  n_gen=1)
+
+
+def test_designs_that_cannot_assemble_do_not_stop_the_run(rover) -> None:
+    exact = ExactModel(rover, TRAVEL)
+    seen: list[ModelOutput] = []
+
+    def counting(points: np.ndarray) -> ModelOutput:
+        out = exact(points)
+        seen.append(out)
+        return out
+
+    res = optimize(rover, "all", bound_mm=40.0, exact_model=counting, travel_mm=TRAVEL,
+                   pop_size=30, n_gen=3, seed=1, handle_interrupt=False)
+    failed = [f for out in seen for ok, f in zip(out.ok, out.failure, strict=True) if not ok]
+    assert failed, "the wide box should contain designs that cannot assemble"
+    assert all(isinstance(f, str) and f for f in failed)
+    assert np.isfinite(res.F).all() and np.isfinite(res.G).all()
+    assert all(f is None for f in res.failure)  # the reported designs all assemble
