@@ -14,6 +14,7 @@ import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
 from hardpoint.corner import Corner
+from hardpoint.outline import LINKS, wheel_circle
 from hardpoint.sweep import METRIC_DESCRIPTIONS, Sweep
 
 FloatArray = npt.NDArray[np.float64]
@@ -79,15 +80,18 @@ def bar_chart(names: Sequence[str], values: FloatArray, *, title: str, y_title: 
 
 def scatter_chart(groups: Mapping[str, tuple[FloatArray, FloatArray]], *, title: str,
                   x_title: str, y_title: str, diagonal: bool = False) -> go.Figure:
-    """Scatter groups of points ``{label: (x, y)}``; ``diagonal`` adds the line y = x."""
+    """Scatter groups of points ``{label: (x, y)}``; ``diagonal`` adds the line y = x.
+
+    ``x`` may hold category names (strings) unless ``diagonal`` is set.
+    """
     fig = go.Figure()
     lo, hi = np.inf, -np.inf
     for j, (label, (x, y)) in enumerate(groups.items()):
-        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        x, y = np.asarray(x), np.asarray(y, dtype=float)
         size = 12 if x.size == 1 else 7
         fig.add_trace(go.Scatter(x=x, y=y, mode="markers", name=label,
                                  marker={"color": COLORS[j % len(COLORS)], "size": size}))
-        if x.size:
+        if diagonal and x.size:
             lo = min(lo, float(np.nanmin(x)), float(np.nanmin(y)))
             hi = max(hi, float(np.nanmax(x)), float(np.nanmax(y)))
     if diagonal and np.isfinite(lo):
@@ -99,30 +103,6 @@ def scatter_chart(groups: Mapping[str, tuple[FloatArray, FloatArray]], *, title:
 
 
 # ----------------------------------------------------------------------------- 3-D corner
-_LINKS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("lower arm", ("lca_front", "lca_outer", "lca_rear")),
-    ("upper arm", ("uca_front", "uca_outer", "uca_rear")),
-    ("steering axis", ("lca_outer", "uca_outer")),
-    ("knuckle", ("lca_outer", "tierod_outer", "uca_outer", "wheel_center", "lca_outer")),
-    ("tie rod", ("tierod_inner", "tierod_outer")),
-    ("spring/damper", ("top_mount", "lwr_strut_mount")),
-)
-
-
-def _wheel_circle(corner: Corner, n: int = 73) -> FloatArray:
-    """Points (n, 3) of the unloaded wheel rim circle at the design position."""
-    from hardpoint.kinematics import design_spin_axis
-
-    spin = design_spin_axis(np.radians(corner.wheel.static_camber_deg),
-                            np.radians(corner.wheel.static_toe_deg), corner.side)
-    a = np.cross(spin, [0.0, 0.0, 1.0])
-    a /= np.linalg.norm(a)
-    b = np.cross(spin, a)
-    t = np.linspace(0.0, 2.0 * np.pi, n)
-    r = corner.wheel.unloaded_radius_mm
-    return corner.point("wheel_center") + r * (np.cos(t)[:, None] * a + np.sin(t)[:, None] * b)
-
-
 def corner_3d(corners: Sequence[Corner], labels: Sequence[str],
               title: str = "Corner geometry (design position)") -> go.Figure:
     """Interactive 3-D view of one or more corners overlaid (links, hardpoints, wheel)."""
@@ -130,7 +110,7 @@ def corner_3d(corners: Sequence[Corner], labels: Sequence[str],
     for j, (corner, label) in enumerate(zip(corners, labels, strict=True)):
         color = COLORS[j % len(COLORS)]
         first = True
-        for link, names in _LINKS:
+        for link, names in LINKS:
             p = np.array([corner.point(n) for n in names])
             fig.add_trace(go.Scatter3d(
                 x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="lines",
@@ -145,7 +125,7 @@ def corner_3d(corners: Sequence[Corner], labels: Sequence[str],
             text=names, legendgroup=label, showlegend=False, name=label,
             hovertemplate="%{text}<br>x %{x:.2f}<br>y %{y:.2f}<br>z %{z:.2f} mm"
                           f"<extra>{label}</extra>"))
-        rim = _wheel_circle(corner)
+        rim = wheel_circle(corner)
         fig.add_trace(go.Scatter3d(
             x=rim[:, 0], y=rim[:, 1], z=rim[:, 2], mode="lines",
             line={"color": color, "width": 2, "dash": "dot"}, legendgroup=label,

@@ -32,6 +32,7 @@ table { border-collapse: collapse; margin: 10px 0; font-size: 13px; }
 th, td { border: 1px solid #ccd; padding: 4px 8px; text-align: right; }
 th { background: #eef2f6; }
 td:first-child, th:first-child { text-align: left; }
+.table { overflow-x: auto; max-width: 100%; }
 .note { color: #555; font-size: 14px; max-width: 900px; }
 .bad { color: #b00; font-weight: 600; }
 .good { color: #070; }
@@ -67,6 +68,7 @@ class Section:
 def _table_html(caption: str, df: pd.DataFrame) -> str:
     body = df.to_html(index=False, border=0, float_format=lambda v: f"{v:.6g}", na_rep="–",
                       escape=True)
+    body = f"<div class='table'>{body}</div>"
     return f"<p class='note'><b>{html.escape(caption)}</b></p>{body}" if caption else body
 
 

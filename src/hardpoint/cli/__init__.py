@@ -18,8 +18,8 @@ from collections.abc import Sequence
 from hardpoint import __version__
 from hardpoint.errors import HardpointError
 
-COMMANDS: tuple[str, ...] = ("presets", "sweep", "sensitivity", "fit", "wear", "drive",
-                             "optimize")
+COMMANDS: tuple[str, ...] = ("study", "presets", "sweep", "wear", "sensitivity", "fit",
+                             "optimize", "drive")
 """Sub-command modules of :mod:`hardpoint.cli`, in the order ``--help`` lists them."""
 
 

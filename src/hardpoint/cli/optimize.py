@@ -25,6 +25,7 @@ import argparse
 import hashlib
 import json
 import math
+import re
 import sys
 import warnings
 from pathlib import Path
@@ -42,7 +43,13 @@ from hardpoint.cli.common import (
     parse_travel,
 )
 from hardpoint.cli.sensitivity import add_space_args, report_failures, run_study, space_from_args
-from hardpoint.constraints import DEFAULT_CONSTRAINTS, ConstraintSet, configured, parse_bounds
+from hardpoint.constraints import (
+    DEFAULT_CONSTRAINTS,
+    ConstraintSet,
+    configured,
+    parse_bounds,
+    parse_expression,
+)
 from hardpoint.corner import Corner
 from hardpoint.corner_file import dump
 from hardpoint.design_variables import DesignSpace, KinematicEvaluator
@@ -51,6 +58,7 @@ from hardpoint.files import atomic_path, write_text
 from hardpoint.names import RESPONSES, dv_number
 from hardpoint.optimize import (
     DEFAULT_WEIGHTS,
+    OBJECTIVES,
     GenerationRecord,
     OptimizationResult,
     SurrogateModel,
@@ -103,6 +111,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     p.add_argument("--no-constraint", action="append", default=[], metavar="NAME",
                    help=f"remove a constraint ({', '.join(DEFAULT_CONSTRAINTS.names)}); "
                         "repeatable")
+    p.add_argument("--objectives", default=",".join(OBJECTIVES), metavar="F1,F2",
+                   help="objectives to minimise, response expressions separated by commas "
+                        f"(default {','.join(OBJECTIVES)}: camber and toe change)")
     p.add_argument("--weights", default=",".join(f"{w:g}" for w in DEFAULT_WEIGHTS),
                    metavar="W1,W2", help="decision weights of the normalised camber and toe "
                                          "change (default 1,1.5)")
@@ -130,6 +141,20 @@ def _weights(text: str) -> tuple[float, float]:
         raise InputError("command line", "--weights", text,
                          "expected two non-negative numbers W1,W2, not both zero, e.g. 1,1.5")
     return values[0], values[1]
+
+
+def _objectives(text: str) -> tuple[str, ...]:
+    """``"Cx-Cs,Tx-Ts"`` -> ``("Cx - Cs", "Tx - Ts")``: checked, spaced as in the defaults."""
+    items = [t for t in text.split(",") if t.strip()]
+    if len(items) != 2:
+        raise InputError("command line", "--objectives", text,
+                         "expected two response expressions F1,F2, e.g. Cx-Cs,Tx-Ts")
+    out = []
+    for item in items:
+        parse_expression(item, "command line --objectives")
+        spaced = re.sub(r"\s*([+-])\s*", r" \1 ", item).strip()
+        out.append("-" + spaced[2:] if spaced.startswith("- ") else spaced)
+    return tuple(out)
 
 
 def _constraints(args: argparse.Namespace) -> ConstraintSet:
@@ -368,6 +393,7 @@ def run(args: argparse.Namespace) -> int:
     with bar.progress:
         result = optimize(
             corner, space, constraints=constraints, weights=weights, mode=args.mode,
+            objective_expressions=_objectives(args.objectives),
             surrogate=surrogate, travel_mm=travel, pop_size=args.pop, n_gen=args.gen,
             seed=args.seed, checkpoint_dir=out, checkpoint_every=args.checkpoint_every,
             resume=args.resume is not None, on_generation=bar, model_id=model_id)

@@ -1,0 +1,147 @@
+"""``hardpoint study`` end to end: every artefact, and the report in a real browser."""
+
+from __future__ import annotations
+
+import json
+import re
+import time
+import tomllib
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from browser import chromium
+from hardpoint import study
+from hardpoint.cli import main
+from hardpoint.cli.study import stage_commands
+from hardpoint.corner_file import load
+
+SHORT_STUDY = """
+[corner]
+preset = "lunar-rover"
+[travel]
+points = 41
+[optimization]
+mode = "both"
+population = 12
+generations = 3
+checkpoint_every = 1
+"""
+EXPECTED = {
+    "sweep": ["sweep.csv", "sweep.png"],
+    "wear": ["wear.csv", "wear.json", "wear_camber.png", "wear_toe.png", "wear_stroke.png"],
+    "sensitivity": ["sensitivity.csv", "indices.csv", "selection.json", "share_Cs.png",
+                    "share_Tx.png"],
+    "fit": ["coefficients.csv", "fit_statistics.json", "surfaces.json",
+            "pred_vs_actual_Cs.png"],
+    "optimize": ["pareto.csv", "pareto.png", "chosen.toml", "summary.json", "camber.png",
+                 "toe.png", "history.png", "checkpoint.pkl"],
+    "optimize_surrogate": ["pareto.csv", "chosen.toml", "summary.json"],
+    "compare": ["wear_compare.csv", "wear.json"],
+    "report": ["geometry.png", "baseline_alignment.png", "before_after.png", "wear_camber.png",
+               "wear_toe.png"],
+}
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    folder = tmp_path_factory.mktemp("study")
+    (folder / "short.toml").write_text(SHORT_STUDY)
+    assert main(["study", str(folder / "short.toml"), "--out", str(folder / "out")]) == 0
+    return folder / "out"
+
+
+def test_every_artefact_is_written(finished: Path) -> None:
+    for sub, names in EXPECTED.items():
+        for name in names:
+            assert (finished / sub / name).is_file(), f"{sub}/{name}"
+    assert (finished / "report.html").stat().st_size > 1_000_000  # plotly.js is embedded
+    chosen = load(finished / "optimize" / "chosen.toml")
+    assert chosen.points.shape == (11, 3)
+    summary = json.loads((finished / "optimize" / "summary.json").read_text())
+    assert summary["settings"]["pop"] == 12 and summary["settings"]["generations_done"] == 3
+    table = pd.read_csv(finished / "sweep" / "sweep.csv")
+    assert len(table) == 41
+
+
+def test_report_is_self_contained(finished: Path) -> None:
+    text = (finished / "report.html").read_text()
+    # nothing is loaded from elsewhere: no script, stylesheet or image by address
+    assert re.findall(r"<(?:script|link|img|iframe)\b[^>]*\b(?:src|href)\s*=", text) == []
+    for heading in ("Corner and settings", "Geometry", "Baseline alignment through the stroke",
+                    "Tyre wear work against camber and toe", "Sensitivity ranking",
+                    "Response-surface fit quality", "Pareto front",
+                    "Chosen design: before and after", "Surrogate-mode optimisation"):
+        assert f">{heading}</h2>" in text, heading
+    assert "hardpoint 0.1.0" in text and "seed 1" in text
+
+
+@pytest.mark.browser
+def test_report_renders_in_headless_chromium(finished: Path, tmp_path: Path) -> None:
+    with chromium(tmp_path / "profile") as driver:
+        driver.get((finished / "report.html").resolve().as_uri())
+        deadline = time.time() + 60
+        while time.time() < deadline:
+            n_ready = driver.execute_script(
+                "return Array.from(document.querySelectorAll('.js-plotly-plot'))"
+                ".filter(d => d._fullLayout !== undefined).length")
+            n_divs = driver.execute_script(
+                "return document.querySelectorAll('.plotly-graph-div').length")
+            if n_divs and n_ready == n_divs:
+                break
+            time.sleep(0.5)
+        # geometry, baseline alignment, 2 wear curves, 4 sensitivity charts, fit quality,
+        # Pareto front, before/after
+        assert n_divs == 11 and n_ready == n_divs
+        errors = [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
+        assert errors == []
+        # every figure drew its data: 2-D plots have SVG traces, the 3-D view a WebGL scene
+        drawn = driver.execute_script("""
+            return Array.from(document.querySelectorAll('.js-plotly-plot')).map(d => ({
+              id: d.id, traces: d.data.length,
+              svg: d.querySelectorAll('.main-svg .trace, .main-svg .point, .main-svg .bars path')
+                    .length,
+              gl: d.querySelectorAll('.gl-container canvas, .gl-canvas').length,
+              scene: d._fullLayout.scene !== undefined}))""")
+        for fig in drawn:
+            assert fig["traces"] > 0, fig
+            assert (fig["gl"] > 0) if fig["scene"] else (fig["svg"] > 0), fig
+        assert sum(f["scene"] for f in drawn) == 1  # the 3-D corner view
+        titles = driver.execute_script(
+            "return Array.from(document.querySelectorAll('.gtitle')).map(t => t.textContent)")
+        assert any("Pareto front" in t for t in titles)
+        assert any("Camber and toe, before and after" in t for t in titles)
+
+
+def test_init_writes_the_commented_default(tmp_path: Path) -> None:
+    path = tmp_path / "s.toml"
+    assert main(["study", "--init", str(path)]) == 0
+    assert path.read_text() == study.DEFAULT_TEXT
+    assert study.load(path).population == 100
+    assert main(["study", "--init", str(path)]) == 2  # never overwrites
+
+
+def test_a_broken_study_file_names_its_key(tmp_path: Path,
+                                           capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "bad.toml"
+    path.write_text("[optimization]\npopulation = 'lots'\n")
+    assert main(["study", str(path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "bad.toml: optimization.population = 'lots': must be a whole number" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_stages_follow_the_study_settings(tmp_path: Path) -> None:
+    data = tomllib.loads(study.DEFAULT_TEXT)
+    data["optimization"].update(variables=["lca_outer.z", "tierod_inner.z"], mode="surrogate")
+    data["constraints"]["Tx"] = False
+    data["constraints"]["Ts"] = [-2.0, "none"]
+    data["variables"]["half_range_override_mm"] = {"lca_outer.z": 5.0}
+    commands = dict(stage_commands(study.parse(data), tmp_path))
+    argv = commands["NSGA-II, surrogate mode"]
+    assert "NSGA-II, exact mode" not in commands
+    assert argv[argv.index("--variables") + 1] == "lca_outer.z,tierod_inner.z"
+    assert ["--no-constraint", "Tx"] == argv[argv.index("--no-constraint"):][:2]
+    assert "Ts=-2.0:" in argv and "--bound" in argv and "lca_outer.z=5.0" in argv
+    assert argv[argv.index("--surrogate") + 1].endswith("fit/surfaces.json")
