@@ -110,7 +110,7 @@ def test_fit_selects_by_doe_without_a_selection(doe_dir, tmp_path):
     (["sensitivity", "--method", "sobol", "--samples", "100"], "power of two"),
     (["sensitivity", "--threshold", "100"], "--threshold"),
     (["fit", "--samples-per-term", "2"], "at least 3 samples per term"),
-    (["fit", "--selection", "missing.json"], "missing.json: file"),
+    (["fit", "--selection", "missing.json"], "missing.json: <file> = 'missing.json': cannot read"),
 ])
 def test_bad_input_is_one_line_and_status_2(tmp_path, capsys, argv, message):
     code = main([*argv, "--preset", "lunar-rover", "--out", str(tmp_path)])

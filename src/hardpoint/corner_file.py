@@ -34,7 +34,7 @@ import numpy as np
 
 from hardpoint.corner import Corner, Tyre, Vehicle, Wheel
 from hardpoint.errors import InputError
-from hardpoint.files import write_text
+from hardpoint.files import read_toml, write_text
 from hardpoint.names import POINT_INDEX, POINTS
 
 TEMPLATE = "double_wishbone"
@@ -199,16 +199,8 @@ def load(path: str | os.PathLike[str]) -> Corner:
     InputError
         If the file is missing, not TOML, or any key or value is wrong.
     """
-    source = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(source, "<file>", source, f"cannot read: {exc.strerror}") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(source, "<file>", source, f"not valid TOML: {exc}") from None
-    return parse(data, source)
+    data = read_toml(path)
+    return parse(data, str(path))
 
 
 def preset_text(name: str) -> str:

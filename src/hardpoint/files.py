@@ -1,12 +1,20 @@
-"""Atomic file output: a reader never sees a half-written file, a crash never leaves one."""
+"""File input and output.
+
+Output is atomic: a reader never sees a half-written file, a crash never leaves one.
+Input errors name the file (:class:`~hardpoint.errors.InputError`), never a raw traceback.
+"""
 
 from __future__ import annotations
 
 import contextlib
 import os
 import tempfile
+import tomllib
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
+
+from hardpoint.errors import InputError
 
 
 def _umask() -> int:
@@ -49,3 +57,20 @@ def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     with atomic_path(path) as tmp:
         tmp.write_bytes(data)
     return Path(path)
+
+
+def read_text(path: str | os.PathLike[str]) -> str:
+    """Read a UTF-8 text file; a missing or unreadable file is an InputError naming it."""
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) else "not UTF-8 text"
+        raise InputError(str(path), "<file>", str(path), f"cannot read: {reason}") from None
+
+
+def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Read a TOML file; unreadable or invalid TOML is an InputError naming the file."""
+    try:
+        return tomllib.loads(read_text(path))
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(str(path), "<file>", str(path), f"not valid TOML: {exc}") from None

@@ -528,11 +528,9 @@ class Selection:
     @classmethod
     def load(cls, path: str | Path) -> Selection:
         """Read a selection file; errors name the file, the key and the value."""
-        try:
-            text = Path(path).read_text(encoding="utf-8")
-        except OSError as exc:
-            raise InputError(str(path), "file", str(path), exc.strerror or str(exc)) from None
-        return cls.from_json(text, str(path))
+        from hardpoint.files import read_text
+
+        return cls.from_json(read_text(path), str(path))
 
 
 def select(result: SensitivityResult, threshold_pct: float = DEFAULT_THRESHOLD_PCT,

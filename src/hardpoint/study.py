@@ -19,6 +19,7 @@ from hardpoint.corner import Corner
 from hardpoint.corner_file import PRESETS, load_preset
 from hardpoint.corner_file import load as load_corner
 from hardpoint.errors import InputError
+from hardpoint.files import read_toml
 from hardpoint.names import DESIGN_VARIABLES, RESPONSES
 
 DEFAULT_TEXT = '''\
@@ -390,16 +391,8 @@ def parse(data: dict[str, Any], source: str = "<study>", base: Path | None = Non
 
 def load(path: str | os.PathLike[str]) -> StudySettings:
     """Read and check a study file."""
-    source = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(source, "<file>", source, f"cannot read: {exc.strerror}") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(source, "<file>", source, f"not valid TOML: {exc}") from None
-    return parse(data, source, Path(path).parent)
+    data = read_toml(path)
+    return parse(data, str(path), Path(path).parent)
 
 
 def defaults(preset: str = "lunar-rover") -> StudySettings:
