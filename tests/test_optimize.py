@@ -170,10 +170,13 @@ def test_compromise_index_by_hand() -> None:
 
 @settings(max_examples=60, deadline=None)
 @given(F=hnp.arrays(np.float64, st.tuples(st.integers(1, 12), st.just(2)),
-                    elements=st.floats(-50.0, 50.0)),
+                    # quarter-degree steps, and below power-of-two scales and whole shifts:
+                    # every rescaled value is exact, so the invariance is tested without
+                    # rounding (underflow or absorption would merge distinct designs)
+                    elements=st.integers(-200, 200).map(lambda k: k / 4.0)),
        w1=st.floats(0.1, 5.0), w2=st.floats(0.1, 5.0),
-       scale=st.tuples(st.floats(0.5, 20.0), st.floats(0.5, 20.0)),
-       shift=st.tuples(st.floats(-100.0, 100.0), st.floats(-100.0, 100.0)))
+       scale=st.tuples(*[st.sampled_from([0.25, 0.5, 1.0, 2.0, 8.0, 16.0])] * 2),
+       shift=st.tuples(st.integers(-100, 100), st.integers(-100, 100)))
 def test_compromise_is_nondominated_and_scale_free(F, w1, w2, scale, shift) -> None:
     i = compromise_index(F, (w1, w2))
     dominated = np.all(F <= F[i], axis=1) & np.any(F < F[i], axis=1)
