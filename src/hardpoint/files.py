@@ -7,6 +7,7 @@ Input errors name the file (:class:`~hardpoint.errors.InputError`), never a raw 
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import tempfile
 import tomllib
@@ -74,3 +75,21 @@ def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
         return tomllib.loads(read_text(path))
     except tomllib.TOMLDecodeError as exc:
         raise InputError(str(path), "<file>", str(path), f"not valid TOML: {exc}") from None
+
+
+def parse_json_document(text: str, source: str, kind: str) -> dict[str, Any]:
+    """Parse a JSON document of hardpoint whose ``"kind"`` must be ``kind``.
+
+    Raises
+    ------
+    InputError
+        If the text is not JSON, not an object, or of another kind.
+    """
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(source, "JSON", text[:40], f"not valid JSON ({exc.msg})") from None
+    if not isinstance(data, dict) or data.get("kind") != kind:
+        raise InputError(source, "kind", data.get("kind") if isinstance(data, dict) else data,
+                         f"must be {kind!r}")
+    return data

@@ -477,13 +477,9 @@ class Selection:
         InputError
             Naming ``source``, the key and the value of the first problem found.
         """
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise InputError(source, "JSON", text[:40], f"not valid JSON ({exc.msg})") from None
-        if not isinstance(data, dict) or data.get("kind") != SELECTION_KIND:
-            raise InputError(source, "kind", data.get("kind") if isinstance(data, dict) else data,
-                             f"must be {SELECTION_KIND!r}")
+        from hardpoint.files import parse_json_document
+
+        data = parse_json_document(text, source, SELECTION_KIND)
         raw = data.get("variables")
         if not isinstance(raw, list):
             raise InputError(source, "variables", raw, "must be a list of variable names")

@@ -435,13 +435,9 @@ class ResponseSurfaces:
     @classmethod
     def from_json(cls, text: str, source: str = "<surfaces>") -> ResponseSurfaces:
         """Read surfaces written by :meth:`to_json`; errors name ``source``."""
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise InputError(source, "JSON", text[:40], f"not valid JSON ({exc.msg})") from None
-        if not isinstance(data, dict) or data.get("kind") != SURFACES_KIND:
-            raise InputError(source, "kind", data.get("kind") if isinstance(data, dict) else data,
-                             f"must be {SURFACES_KIND!r}")
+        from hardpoint.files import parse_json_document
+
+        data = parse_json_document(text, source, SURFACES_KIND)
         surfaces = data.get("surfaces")
         if not isinstance(surfaces, dict) or not surfaces:
             raise InputError(source, "surfaces", surfaces, "must be a non-empty table")

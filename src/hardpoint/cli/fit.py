@@ -26,13 +26,19 @@ from hardpoint.cli.common import (
     corner_from_args,
     parse_travel,
 )
-from hardpoint.cli.sensitivity import add_space_args, report_failures, run_study, space_from_args
+from hardpoint.cli.sensitivity import (
+    add_space_args,
+    report_failures,
+    run_study,
+    space_from_args,
+    space_from_selection,
+)
 from hardpoint.design_variables import KinematicEvaluator
 from hardpoint.errors import InputError
 from hardpoint.files import atomic_path, write_text
 from hardpoint.plotting import save
 from hardpoint.plotting.surrogate import predicted_vs_actual
-from hardpoint.sensitivity import DEFAULT_THRESHOLD_PCT, Selection
+from hardpoint.sensitivity import DEFAULT_THRESHOLD_PCT
 from hardpoint.surrogate import (
     MIN_SAMPLES_PER_TERM,
     R2_LIMIT,
@@ -77,15 +83,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("command line", "--test", args.test, "must be >= 1")
     out = args.out
     if args.selection is not None:
-        selection = Selection.load(args.selection)
-        if selection.corner and selection.corner != corner.name:
-            print(f"note: {args.selection} was made for corner {selection.corner!r}, "
-                  f"fitting {corner.name!r}")
-        overrides = {v: selection.half_range_mm[v] for v in selection.variables
-                     if v in selection.half_range_mm}
-        if not selection.variables:
-            selection.design_space(corner)  # raises: nothing selected
-        space = space_from_args(args, corner, selection.variables, overrides)
+        space = space_from_selection(args, corner, "fitting")
     else:
         full = space_from_args(args, corner)
         result, selection, study = run_study(args, corner, full)

@@ -42,7 +42,13 @@ from hardpoint.cli.common import (
     corner_from_args,
     parse_travel,
 )
-from hardpoint.cli.sensitivity import add_space_args, report_failures, run_study, space_from_args
+from hardpoint.cli.sensitivity import (
+    add_space_args,
+    report_failures,
+    run_study,
+    space_from_args,
+    space_from_selection,
+)
 from hardpoint.constraints import (
     DEFAULT_CONSTRAINTS,
     ConstraintSet,
@@ -67,7 +73,7 @@ from hardpoint.optimize import (
 )
 from hardpoint.plotting import save
 from hardpoint.plotting.optimize import curve_figure, history_figure, pareto_figure
-from hardpoint.sensitivity import DEFAULT_THRESHOLD_PCT, Selection
+from hardpoint.sensitivity import DEFAULT_THRESHOLD_PCT
 from hardpoint.sweep import Sweep, sweep
 from hardpoint.tire import TyreModel
 from hardpoint.wear import SUMMARY_FIGURES, WearComparison, compare, wear_of_sweep
@@ -172,15 +178,7 @@ def _space(args: argparse.Namespace, corner: Corner, out: Path) -> tuple[DesignS
         space = space_from_args(args, corner, resolve_variables(choice))
         return space, f"variables: {choice}"
     if args.selection is not None:
-        selection = Selection.load(args.selection)
-        if selection.corner and selection.corner != corner.name:
-            print(f"note: {args.selection} was made for corner {selection.corner!r}, "
-                  f"optimising {corner.name!r}")
-        if not selection.variables:
-            selection.design_space(corner)  # raises: nothing selected
-        overrides = {v: selection.half_range_mm[v] for v in selection.variables
-                     if v in selection.half_range_mm}
-        return (space_from_args(args, corner, selection.variables, overrides),
+        return (space_from_selection(args, corner, "optimising"),
                 f"variables: the selection in {args.selection}")
     full = space_from_args(args, corner)
     result, selection, study = run_study(args, corner, full)

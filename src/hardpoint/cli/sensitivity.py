@@ -69,6 +69,21 @@ def space_from_args(args: argparse.Namespace, corner: Corner,
                                    overrides_mm=given, source="command line")
 
 
+def space_from_selection(args: argparse.Namespace, corner: Corner, doing: str) -> DesignSpace:
+    """The design space of the selection file ``args.selection`` (its variables and bounds,
+    with ``--bounds-mm``/``--bound`` for any it does not record); ``doing`` names the
+    command in the note printed when the file was made for another corner."""
+    selection = Selection.load(args.selection)
+    if selection.corner and selection.corner != corner.name:
+        print(f"note: {args.selection} was made for corner {selection.corner!r}, "
+              f"{doing} {corner.name!r}")
+    if not selection.variables:
+        selection.design_space(corner)  # raises: nothing selected
+    overrides = {v: selection.half_range_mm[v] for v in selection.variables
+                 if v in selection.half_range_mm}
+    return space_from_args(args, corner, selection.variables, overrides)
+
+
 def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = subparsers.add_parser(
         "sensitivity", help="rank the hardpoint coordinates by their effect on camber and toe",
