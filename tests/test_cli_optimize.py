@@ -177,6 +177,8 @@ def test_surrogate_mode_reports_the_surrogate_error(tmp_path, capsys) -> None:
     (["--variables", "wheel_center.z"], "unknown design variable"),
     (["--variables", "all", "--selection", "sel.json"], "--selection"),
     (["--pop", "2"], "--pop"),
+    (["--objectives", "Cx-Cs"], "two response expressions"),
+    (["--objectives", "Cx-Cs,Tx-Tz"], "unknown response 'Tz'"),
     (["--mode", "exact", "--resume", "nowhere"], "no checkpoint"),
 ])
 def test_bad_input_is_one_line_error(tmp_path, capsys, extra, message) -> None:
@@ -190,3 +192,15 @@ def test_bad_input_is_one_line_error(tmp_path, capsys, extra, message) -> None:
     assert code == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
+
+
+def test_other_objectives_are_minimised_and_reported(tmp_path) -> None:
+    out = tmp_path / "obj"
+    assert main(["optimize", "--preset", "lunar-rover", "--variables", "tierod_inner.z",
+                 *FAST, "--objectives", "Cx-Cs,Tx-Ts-Km", "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["objectives"]["f1"]["definition"] == "Cx - Cs, deg"
+    assert summary["objectives"]["f2"]["definition"] == "Tx - Ts - Km, deg"
+    table = pd.read_csv(out / "pareto.csv")
+    f2 = next(c for c in table.columns if c.startswith("f2"))
+    assert np.allclose(table[f2], table["Tx"] - table["Ts"] - table["Km"], atol=1e-12)
