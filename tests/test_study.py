@@ -145,3 +145,26 @@ def test_stages_follow_the_study_settings(tmp_path: Path) -> None:
     assert ["--no-constraint", "Tx"] == argv[argv.index("--no-constraint"):][:2]
     assert "Ts=-2.0:" in argv and "--bound" in argv and "lca_outer.z=5.0" in argv
     assert argv[argv.index("--surrogate") + 1].endswith("fit/surfaces.json")
+
+
+def test_resume_continues_the_optimisation_from_its_checkpoint(finished: Path, tmp_path: Path,
+                                                                capsys) -> None:
+    import shutil
+
+    again = tmp_path / "again"
+    shutil.copytree(finished, again)
+    study_file = tmp_path / "longer.toml"
+    study_file.write_text(SHORT_STUDY.replace("generations = 3", "generations = 5"))
+    settings = study.load(study_file)
+    argv = dict(stage_commands(settings, again, resume=True))["NSGA-II, exact mode"]
+    assert argv[argv.index("--resume") + 1] == str(again / "optimize")
+    capsys.readouterr()
+    assert main(["study", str(study_file), "--out", str(again), "--resume"]) == 0
+    assert "resuming from" in capsys.readouterr().out
+    summary = json.loads((again / "optimize" / "summary.json").read_text())
+    assert summary["settings"]["generations_done"] == 5
+    # the same as a run of 5 generations from scratch
+    fresh = tmp_path / "fresh"
+    assert main(["study", str(study_file), "--out", str(fresh)]) == 0
+    pd.testing.assert_frame_equal(pd.read_csv(again / "optimize" / "pareto.csv"),
+                                  pd.read_csv(fresh / "optimize" / "pareto.csv"))

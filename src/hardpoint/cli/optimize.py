@@ -192,7 +192,7 @@ def _space(args: argparse.Namespace, corner: Corner, out: Path) -> tuple[DesignS
 
 
 def _surrogate(args: argparse.Namespace, space: DesignSpace, travel: np.ndarray, out: Path
-               ) -> tuple[SurrogateModel, str, list[str]]:
+               ) -> tuple[SurrogateModel, str, list[str], str]:
     from hardpoint.surrogate import ResponseSurfaces, fit_surfaces
 
     notes: list[str] = []
@@ -218,9 +218,9 @@ def _surrogate(args: argparse.Namespace, space: DesignSpace, travel: np.ndarray,
         s = stats[r]
         notes.append(f"  surface {r}: R² {s['r2']:.4f}, adjusted R² {s['adj_r2']:.4f}, "
                      f"held-out RMSE {s['holdout_rmse']:.3g}")
-    model_id = hashlib.sha256(surfaces.to_json().encode()).hexdigest()[:16]
+    digest = hashlib.sha256(surfaces.to_json().encode()).hexdigest()[:16]
     return SurrogateModel(tuple(surfaces.names), surfaces.predict), \
-        f"surrogate: {source} [{model_id}]", notes
+        f"surrogate: {source} [{digest}]", notes, f"surrogate [{digest}]"
 
 
 def _ranges(sw: Sweep) -> dict[str, float]:
@@ -375,8 +375,9 @@ def run(args: argparse.Namespace) -> int:
     notes = {"variables": variables_note}
     surrogate, model_id, fit_notes = None, "", []
     if args.mode == "surrogate":
-        surrogate, notes["surrogate"], fit_notes = _surrogate(args, space, travel, out)
-        model_id = notes["surrogate"]
+        # the checkpoint's fingerprint is the surfaces' content, not where the file lies
+        surrogate, notes["surrogate"], fit_notes, model_id = _surrogate(args, space, travel,
+                                                                        out)
 
     print(f"{corner.name}: NSGA-II, {args.mode} mode, {space.n_variables} variables, "
           f"pop {args.pop}, {args.gen} generations, seed {args.seed}")

@@ -46,6 +46,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                    help="write a commented default study file and stop")
     p.add_argument("--out", metavar="DIR", type=Path, default=Path(DEFAULT_OUT),
                    help=f"output folder (default {DEFAULT_OUT})")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the NSGA-II runs from their checkpoints in DIR (after an "
+                        "interruption, or with more generations); the other stages rerun")
     p.set_defaults(func=run)
 
 
@@ -93,8 +96,12 @@ def _constraint_args(s: StudySettings) -> list[str]:
     return out
 
 
-def stage_commands(s: StudySettings, out: Path) -> list[tuple[str, list[str]]]:
-    """The (title, argv) of every stage of the study ``s`` writing into ``out``."""
+def stage_commands(s: StudySettings, out: Path, *,
+                   resume: bool = False) -> list[tuple[str, list[str]]]:
+    """The (title, argv) of every stage of the study ``s`` writing into ``out``.
+
+    With ``resume``, an optimisation whose folder holds a checkpoint continues from it.
+    """
     travel = f"{s.travel_min_mm!r}:{s.travel_max_mm!r}:{s.travel_points}"
     corner = _corner_args(s)
     selection = out / "sensitivity" / "selection.json"
@@ -124,13 +131,18 @@ def stage_commands(s: StudySettings, out: Path) -> list[tuple[str, list[str]]]:
         "--weights", f"{s.weights[0]!r},{s.weights[1]!r}", "--pop", str(s.population),
         "--gen", str(s.generations), "--seed", str(s.seed),
         "--checkpoint-every", str(s.checkpoint_every), "--travel", travel]
+
+    def folder_args(folder: Path) -> list[str]:
+        again = resume and (folder / "checkpoint.pkl").is_file()
+        return ["--out", str(folder), *(["--resume", str(folder)] if again else [])]
+
     if s.optimization_mode in ("exact", "both"):
         stages.append(("NSGA-II, exact mode",
-                       ["optimize", *common, "--mode", "exact", "--out", str(out / "optimize")]))
+                       ["optimize", *common, "--mode", "exact", *folder_args(out / "optimize")]))
     if s.optimization_mode in ("surrogate", "both"):
         stages.append(("NSGA-II, surrogate mode", [
             "optimize", *common, "--mode", "surrogate", "--surrogate",
-            str(out / "fit" / "surfaces.json"), "--out", str(out / "optimize_surrogate")]))
+            str(out / "fit" / "surfaces.json"), *folder_args(out / "optimize_surrogate")]))
     chosen = chosen_folder(s, out) / "chosen.toml"
     stages.append(("before/after wear work", [
         "wear", *corner, "--mode", s.tyre_mode, "--travel", travel, "--compare", str(chosen),
@@ -165,7 +177,7 @@ def run(args: argparse.Namespace) -> int:
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
     console = Console()
-    stages = stage_commands(settings, out)
+    stages = stage_commands(settings, out, resume=args.resume)
     started = time.perf_counter()
     times: list[tuple[str, float]] = []
     n = len(stages) + 1
