@@ -246,7 +246,8 @@ def sweep_batch(
         ok = poses.ok & minus.ok & plus.ok
         residual = np.fmax(np.fmax(poses.link_residual_mm(), minus.link_residual_mm()),
                            plus.link_residual_mm())
-        failures = tuple(poses_all.failure(d) for d in range(pts.shape[0]))
+        # name the failing travel sample itself where it is one (not its +/- h neighbour)
+        failures = tuple(poses.failure(d) or poses_all.failure(d) for d in range(pts.shape[0]))
     else:
         nan = np.full((pts.shape[0], n_t), np.nan)
         values.update(camber_gain_deg_per_mm=nan, bump_steer_deg_per_mm=nan, motion_ratio=nan)
