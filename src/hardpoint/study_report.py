@@ -82,9 +82,10 @@ def _constraint_table(summary: dict[str, Any]) -> pd.DataFrame:
     for base, chosen, text in zip(summary["constraints"]["baseline"],
                                   summary["constraints"]["chosen"],
                                   summary["constraints"]["definitions"], strict=True):
-        rows.append({"constraint": text, "baseline": base["value"],
+        # six decimals: a design just outside a bound (2.000004 > 2) must not read as 2
+        rows.append({"constraint": text, "baseline": f"{base['value']:.6f}",
                      "baseline ok": "yes" if base["satisfied"] else "NO",
-                     "chosen": chosen["value"],
+                     "chosen": f"{chosen['value']:.6f}",
                      "chosen ok": "yes" if chosen["satisfied"] else "NO"})
     return pd.DataFrame(rows)
 
