@@ -150,6 +150,12 @@ class StudySettings:
         """The corner as written in the study: a file path or ``preset:NAME``."""
         return str(self.corner_file) if self.corner_file else f"preset:{self.corner_preset}"
 
+    @property
+    def chosen_stage(self) -> str:
+        """Folder name of the optimisation whose compromise design the study reports:
+        ``"optimize"`` (exact) when it runs, else ``"optimize_surrogate"``."""
+        return "optimize" if self.optimization_mode in ("exact", "both") else "optimize_surrogate"
+
     def travel_mm(self) -> Any:
         """The travel samples, mm."""
         import numpy as np

@@ -141,8 +141,7 @@ def build_sections(settings: StudySettings, out: Path, png_dir: Path) -> list[re
     """Every section of the study report; saves the PNG twins into ``png_dir``."""
     base = settings.corner()
     travel = settings.travel_mm()
-    folder = out / ("optimize" if settings.optimization_mode in ("exact", "both")
-                    else "optimize_surrogate")
+    folder = out / settings.chosen_stage
     summary = _read_json(folder / "summary.json")
     chosen = load_corner(folder / "chosen.toml")
     before, after = sweep(base, travel), sweep(chosen, travel)
@@ -177,7 +176,7 @@ def build_sections(settings: StudySettings, out: Path, png_dir: Path) -> list[re
     sections.append(_wear_section(tyre, settings, png_dir))
     sections.append(_sensitivity_section(settings, out))
     sections.append(_fit_section(out))
-    sections.append(_pareto_section(folder, summary, png_dir))
+    sections.append(_pareto_section(folder, summary))
     sections.append(_before_after_section(before, after, labels, summary, png_dir))
     if settings.optimization_mode == "both":
         sections.append(_surrogate_section(out))
@@ -237,7 +236,7 @@ def _fit_section(out: Path) -> report.Section:
         tables=[("Fit statistics", table)], figures=[fig])
 
 
-def _pareto_section(folder: Path, summary: dict[str, Any], png_dir: Path) -> report.Section:
+def _pareto_section(folder: Path, summary: dict[str, Any]) -> report.Section:
     pareto = pd.read_csv(folder / "pareto.csv")
     keep = [c for c in pareto.columns if not c.startswith("g[")]
     return report.Section(

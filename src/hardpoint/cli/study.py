@@ -143,17 +143,11 @@ def stage_commands(s: StudySettings, out: Path, *,
         stages.append(("NSGA-II, surrogate mode", [
             "optimize", *common, "--mode", "surrogate", "--surrogate",
             str(out / "fit" / "surfaces.json"), *folder_args(out / "optimize_surrogate")]))
-    chosen = chosen_folder(s, out) / "chosen.toml"
+    chosen = out / s.chosen_stage / "chosen.toml"
     stages.append(("before/after wear work", [
         "wear", *corner, "--mode", s.tyre_mode, "--travel", travel, "--compare", str(chosen),
         "--out", str(out / "compare")]))
     return stages
-
-
-def chosen_folder(s: StudySettings, out: Path) -> Path:
-    """Folder of the optimisation whose compromise design the study reports."""
-    return out / ("optimize" if s.optimization_mode in ("exact", "both") else
-                  "optimize_surrogate")
 
 
 def _run_stage(argv: Sequence[str]) -> None:
