@@ -35,13 +35,8 @@ from hardpoint.doe.sensitivity import doe_main_effects, select
 from hardpoint.io.corner_file import load_preset
 from hardpoint.kinematics.responses import evaluate_points
 from hardpoint.optim.constraints import DEFAULT_CONSTRAINTS
-from hardpoint.optim.optimize import (
-    ExactModel,
-    ModelOutput,
-    minimize_nsga2,
-    optimize,
-    resolve_variables,
-)
+from hardpoint.optim.nsga2 import minimize_nsga2
+from hardpoint.optim.optimize import ExactModel, ModelOutput, optimize, resolve_variables
 
 
 @dataclass

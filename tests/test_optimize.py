@@ -27,13 +27,13 @@ from hardpoint.optim.constraints import (
     Constraint,
     ConstraintSet,
 )
+from hardpoint.optim.nsga2 import minimize_nsga2
 from hardpoint.optim.optimize import (
     PENALTY,
     ExactModel,
     ModelOutput,
     SurrogateModel,
     compromise_index,
-    minimize_nsga2,
     objectives,
     optimize,
     penalised,

@@ -187,7 +187,7 @@ def test_options_check_their_values() -> None:
 def test_a_checkpoint_of_another_format_version_gets_a_clear_error(tmp_path: Path) -> None:
     import pickle
 
-    from hardpoint.optim.optimize import CHECKPOINT_NAME, read_checkpoint
+    from hardpoint.optim.nsga2 import CHECKPOINT_NAME, read_checkpoint
 
     (tmp_path / CHECKPOINT_NAME).write_bytes(pickle.dumps(
         {"format": ("hardpoint-nsga2-checkpoint", 0)}))

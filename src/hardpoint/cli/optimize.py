@@ -45,7 +45,8 @@ from hardpoint.defaults import (
 from hardpoint.errors import InputError
 
 if TYPE_CHECKING:
-    from hardpoint.optim.optimize import GenerationRecord, OptimizationResult
+    from hardpoint.optim.nsga2 import GenerationRecord
+    from hardpoint.optim.optimize import OptimizationResult
     from hardpoint.pipeline.optimize import OptimizeRun
     from hardpoint.pipeline.options import OptimizeOptions
 

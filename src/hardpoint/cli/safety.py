@@ -72,7 +72,7 @@ def check_input_files(args: argparse.Namespace) -> None:
 
     resume = getattr(args, "resume", None)
     if isinstance(resume, Path):
-        from hardpoint.optim.optimize import CHECKPOINT_NAME
+        from hardpoint.optim.nsga2 import CHECKPOINT_NAME
 
         if not (resume / CHECKPOINT_NAME).is_file():
             raise InputError("command line", "--resume", str(resume),

@@ -1,40 +1,18 @@
-"""NSGA-II hardpoint optimisation (the only module of hardpoint that imports pymoo).
+"""NSGA-II hardpoint optimisation: the hardpoint problem on top of the NSGA-II driver
+(:mod:`hardpoint.optim.nsga2`, the only module of hardpoint that imports pymoo).
 
-Two layers:
-
-* :func:`minimize_nsga2` runs pymoo's NSGA-II on any batched function ``X -> (F, G)``
-  with a seed, a per-generation callback, clean stopping on Ctrl-C, atomic checkpoints
-  and bit-identical resume. It knows nothing about suspensions (the ZDT1 test uses it).
-* :func:`optimize` builds the hardpoint problem on top: variables ``"<point>.<axis>"``
-  within +/- ``half_range_mm`` of the baseline, objectives f1 = Cx - Cs (camber change) and
-  f2 = Tx - Ts (toe change), the constraints of :mod:`hardpoint.optim.constraints`; the whole
-  population is evaluated in one batched call of a :class:`ResponseModel` (the exact
-  kinematics, or a surrogate). The Pareto designs are then re-simulated exactly and the
-  compromise design is chosen (:func:`compromise_index`).
-
-Interrupting a run
-------------------
-With ``handle_interrupt=True`` (the default, main thread only) the first Ctrl-C asks the
-run to stop after the generation in progress: the result holds the best designs so far
-and, with a checkpoint folder, a checkpoint of that generation is written. A second
-Ctrl-C interrupts at once (``KeyboardInterrupt``).
-
-Checkpoints
------------
-``DIR/checkpoint.pkl`` is a pickle of the pymoo algorithm (population, random generator
-state, counters) without the problem, plus a fingerprint of the inputs. Resuming checks
-the fingerprint and continues the same random sequence, so a resumed run ends with exactly
-the population of an uninterrupted run with the same seed. Only load checkpoints you wrote
-yourself: unpickling runs code.
+:func:`optimize` builds the problem: variables ``"<point>.<axis>"`` within
++/- ``half_range_mm`` of the baseline, objectives f1 = Cx - Cs (camber change) and
+f2 = Tx - Ts (toe change), the constraints of :mod:`hardpoint.optim.constraints`; the whole
+population is evaluated in one batched call of a :class:`ResponseModel` (the exact
+kinematics, or a surrogate), and :func:`~hardpoint.optim.nsga2.minimize_nsga2` searches.
+The Pareto designs are then re-simulated exactly and the compromise design is chosen
+(:func:`compromise_index`). Stopping on Ctrl-C, checkpoints and resume are the driver's.
 """
 
 from __future__ import annotations
 
 import math
-import pickle
-import signal
-import threading
-import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
@@ -48,7 +26,6 @@ from hardpoint.corner import Corner
 from hardpoint.defaults import FEASIBILITY_STARTS, OBJECTIVES, RESTARTS, WEIGHTS
 from hardpoint.doe.design_variables import DEFAULT_HALF_RANGE_MM, DesignSpace
 from hardpoint.errors import InputError
-from hardpoint.io.files import write_bytes
 from hardpoint.names import DESIGN_VARIABLES, PAPER_RESPONSES, RESPONSES, variable_index
 from hardpoint.optim.constraints import (
     DEFAULT_CONSTRAINTS,
@@ -60,11 +37,11 @@ from hardpoint.optim.constraints import (
 from hardpoint.optim.feasibility import (
     FeasibilityResult,
     NextStep,
-    check_box,
     find_feasible,
     improve,
     next_steps,
 )
+from hardpoint.optim.nsga2 import CHECKPOINT_NAME, GenerationRecord, NSGA2Run, minimize_nsga2
 from hardpoint.values import by_value
 
 if TYPE_CHECKING:
@@ -91,377 +68,6 @@ order (``variables="published"``)."""
 
 _OBJECTIVE_COLUMNS = {OBJECTIVES[0]: "camber_change_", OBJECTIVES[1]: "toe_change_"}
 """Column stems of the default objectives in :meth:`OptimizationResult.to_frame`."""
-
-CHECKPOINT_NAME = "checkpoint.pkl"
-_CHECKPOINT_FORMAT = ("hardpoint-nsga2-checkpoint", 1)
-
-
-# ---------------------------------------------------------------------------------------
-# Generic NSGA-II driver
-# ---------------------------------------------------------------------------------------
-
-BatchFunction = Callable[[FloatArray], tuple[FloatArray, FloatArray]]
-"""``X (n, n_var) -> (F (n, n_obj), G (n, n_constr))``, every value finite."""
-
-
-@dataclass(frozen=True)
-class GenerationRecord:
-    """State after one generation.
-
-    Attributes
-    ----------
-    n_gen : int
-        Generations completed (1 = the initial population).
-    n_eval : int
-        Function evaluations so far.
-    n_feasible : int
-        Feasible designs in the population.
-    min_cv : float
-        Smallest constraint violation in the population (0 once a design is feasible).
-    best_f : tuple of float
-        Smallest value of each objective over the feasible designs (NaN if none).
-    """
-
-    n_gen: int
-    n_eval: int
-    n_feasible: int
-    min_cv: float
-    best_f: tuple[float, ...]
-
-
-@by_value
-@dataclass(frozen=True)
-class NSGA2Run:
-    """Outcome of :func:`minimize_nsga2`.
-
-    Attributes
-    ----------
-    X, F, G, CV : ndarray
-        The optimum set: the feasible non-dominated designs of the final population, or
-        the single least-violating design when none is feasible; shapes (n_opt, n_var),
-        (n_opt, n_obj), (n_opt, n_constr), (n_opt,).
-    pop_X, pop_F, pop_G, pop_CV : ndarray
-        The whole final population, shapes (pop_size, ...).
-    n_gen, n_eval : int
-        Generations completed and function evaluations.
-    history : tuple of GenerationRecord
-        One record per generation.
-    interrupted : bool
-        True if the run stopped early on Ctrl-C.
-    resumed_from : int
-        Generations already done in the checkpoint the run resumed from (0 = fresh run).
-    elapsed_s : float
-        Wall time of this call, s.
-    """
-
-    X: FloatArray
-    F: FloatArray
-    G: FloatArray
-    CV: FloatArray
-    pop_X: FloatArray
-    pop_F: FloatArray
-    pop_G: FloatArray
-    pop_CV: FloatArray
-    n_gen: int
-    n_eval: int
-    history: tuple[GenerationRecord, ...]
-    interrupted: bool
-    resumed_from: int
-    elapsed_s: float
-
-    @property
-    def feasible(self) -> BoolArray:
-        """Feasibility of the optimum set, shape (n_opt,)."""
-        return self.CV <= 0.0
-
-
-def _batch_problem(function: BatchFunction, xl: FloatArray, xu: FloatArray, n_obj: int,
-                   n_constr: int) -> Any:
-    """A pymoo problem that hands the whole population to one batched function.
-
-    pymoo is imported here, on first use, so that importing hardpoint stays light.
-    """
-    from pymoo.core.problem import Problem
-
-    class _BatchProblem(Problem):  # type: ignore[misc]  # pymoo has no type information
-        def __init__(self) -> None:
-            super().__init__(n_var=len(xl), n_obj=n_obj, n_ieq_constr=n_constr, xl=xl, xu=xu,
-                             vtype=float)
-
-        def _evaluate(self, x: Any, out: Any, *args: Any, **kwargs: Any) -> None:
-            F, G = function(np.asarray(x, dtype=np.float64))
-            out["F"] = F
-            if n_constr:
-                out["G"] = G
-
-    return _BatchProblem()
-
-
-def _nsga2(pop_size: int, seed: int, initial_X: FloatArray | None = None) -> Any:
-    """pymoo's NSGA-II with its standard operators, each a fresh instance.
-
-    ``initial_X`` (pop_size, n_var), when given, is the initial population; otherwise it is
-    drawn uniformly in the box by pymoo."""
-    from pymoo.algorithms.moo.nsga2 import NSGA2, RankAndCrowding, binary_tournament
-    from pymoo.config import Config
-    from pymoo.operators.crossover.sbx import SBX
-    from pymoo.operators.mutation.pm import PM
-    from pymoo.operators.sampling.rnd import FloatRandomSampling
-    from pymoo.operators.selection.tournament import TournamentSelection
-
-    Config.warnings["not_compiled"] = False
-    return NSGA2(
-        pop_size=pop_size,
-        sampling=FloatRandomSampling() if initial_X is None else initial_X,
-        selection=TournamentSelection(func_comp=binary_tournament),
-        crossover=SBX(eta=15, prob=0.9), mutation=PM(eta=20), survival=RankAndCrowding(),
-        eliminate_duplicates=True, seed=seed,
-    )
-
-
-class _NoStop:
-    """Stand-in for :class:`_StopFlag` that never asks to stop."""
-
-    requested = False
-
-    def __enter__(self) -> _NoStop:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        return None
-
-
-class _StopFlag:
-    """First SIGINT sets the flag, the second one raises KeyboardInterrupt."""
-
-    def __init__(self) -> None:
-        self.requested = False
-        self._previous: Any = None
-        self._installed = False
-
-    def _handler(self, signum: int, frame: Any) -> None:
-        if self.requested:
-            raise KeyboardInterrupt
-        self.requested = True
-
-    def __enter__(self) -> _StopFlag:
-        if threading.current_thread() is threading.main_thread():
-            self._previous = signal.signal(signal.SIGINT, self._handler)
-            self._installed = True
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        if self._installed:
-            signal.signal(signal.SIGINT, self._previous)
-
-
-def _record(algorithm: Any, n_obj: int) -> GenerationRecord:
-    pop = algorithm.pop
-    F, CV = pop.get("F"), pop.get("CV").ravel()
-    feasible = CV <= 0.0
-    best = tuple(float(v) for v in F[feasible].min(axis=0)) if feasible.any() \
-        else (math.nan,) * n_obj
-    return GenerationRecord(n_gen=int(algorithm.n_iter) - 1, n_eval=int(algorithm.evaluator.n_eval),
-                            n_feasible=int(feasible.sum()), min_cv=float(CV.min()), best_f=best)
-
-
-def _dump_state(algorithm: Any, fingerprint: Mapping[str, Any],
-                history: Sequence[GenerationRecord]) -> bytes:
-    problem = algorithm.problem
-    algorithm.problem = None
-    try:
-        return pickle.dumps({"format": _CHECKPOINT_FORMAT, "fingerprint": dict(fingerprint),
-                             "algorithm": algorithm, "history": tuple(history)},
-                            protocol=pickle.HIGHEST_PROTOCOL)
-    finally:
-        algorithm.problem = problem
-
-
-def _initial_population(initial_X: npt.ArrayLike | None, xl: FloatArray, xu: FloatArray,
-                        pop_size: int, seed: int) -> FloatArray | None:
-    """The given start designs, clipped to the box, topped up to ``pop_size`` with uniform
-    draws of a generator seeded by ``seed`` (None when no designs are given)."""
-    if initial_X is None:
-        return None
-    X0 = np.atleast_2d(np.asarray(initial_X, dtype=np.float64))[:pop_size]
-    if X0.shape[1] != xl.size or not np.all(np.isfinite(X0)):
-        raise InputError("optimisation", "initial_X", X0.shape,
-                         f"need finite start designs with {xl.size} variables")
-    rng = np.random.default_rng(seed)
-    fill = xl + rng.random((pop_size - X0.shape[0], xl.size)) * (xu - xl)
-    return np.vstack([np.clip(X0, xl, xu), fill])
-
-
-def read_checkpoint(folder: str | Path, name: str = CHECKPOINT_NAME) -> dict[str, Any]:
-    """Load ``folder/name`` (default ``checkpoint.pkl``): ``{"fingerprint", "algorithm",
-    "history", ...}``.
-
-    Raises
-    ------
-    InputError
-        If there is no checkpoint or the file is not a hardpoint NSGA-II checkpoint.
-    """
-    path = Path(folder) / name
-    if not path.is_file():
-        raise InputError("command line", "--resume", str(folder),
-                         f"no checkpoint {name} in this folder")
-    try:
-        state = pickle.loads(path.read_bytes())
-    except Exception as exc:  # a truncated or foreign file: report, do not crash
-        raise InputError(str(path), "checkpoint", None, f"cannot be read ({exc})") from None
-    fmt = state.get("format") if isinstance(state, dict) else None
-    if isinstance(fmt, tuple) and len(fmt) == 2 and fmt[0] == _CHECKPOINT_FORMAT[0] \
-            and fmt != _CHECKPOINT_FORMAT:
-        raise InputError(str(path), "format version", fmt[1],
-                         f"this hardpoint resumes version {_CHECKPOINT_FORMAT[1]} checkpoints; "
-                         "start the run again without --resume")
-    if fmt != _CHECKPOINT_FORMAT:
-        raise InputError(str(path), "format", None, "not a hardpoint NSGA-II checkpoint")
-    return dict(state)
-
-
-def _same(a: Any, b: Any) -> bool:
-    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
-        a, b = np.asarray(a), np.asarray(b)
-        return a.shape == b.shape and bool(np.array_equal(a, b))
-    return bool(a == b)
-
-
-def _show(value: Any) -> Any:
-    if isinstance(value, np.ndarray):
-        return value.tolist() if value.size <= 6 else f"<array of shape {value.shape}>"
-    return value
-
-
-def _check_fingerprint(path: Path, stored: Mapping[str, Any], wanted: Mapping[str, Any]) -> None:
-    for key in [*wanted, *(k for k in stored if k not in wanted)]:
-        if key not in stored or key not in wanted or not _same(stored[key], wanted[key]):
-            raise InputError(str(path), key, _show(stored.get(key)),
-                             f"the checkpoint was written with a different {key} "
-                             f"(now {_show(wanted.get(key))!r}); resume with the same inputs")
-
-
-def minimize_nsga2(
-    function: BatchFunction,
-    xl: npt.ArrayLike,
-    xu: npt.ArrayLike,
-    *,
-    n_obj: int,
-    n_constr: int,
-    pop_size: int = 100,
-    n_gen: int = 200,
-    seed: int = 1,
-    checkpoint_dir: str | Path | None = None,
-    checkpoint_every: int = 10,
-    resume: bool = False,
-    fingerprint: Mapping[str, Any] | None = None,
-    on_generation: Callable[[GenerationRecord], None] | None = None,
-    handle_interrupt: bool = True,
-    initial_X: npt.ArrayLike | None = None,
-    checkpoint_name: str = CHECKPOINT_NAME,
-) -> NSGA2Run:
-    """Minimise a batched function with pymoo's NSGA-II.
-
-    Parameters
-    ----------
-    function : callable
-        ``X (n, n_var) -> (F (n, n_obj), G (n, n_constr))``; called once per generation
-        with the whole offspring population. Constraints are satisfied when ``G <= 0``.
-        Values must be finite.
-    xl, xu : array_like, shape (n_var,)
-        Variable bounds.
-    n_obj, n_constr : int
-        Numbers of objectives and inequality constraints.
-    pop_size, n_gen, seed : int
-        Population size, generations (the initial population counts as the first) and the
-        seed of the algorithm's random generator.
-    checkpoint_dir : path or None
-        Folder for ``checkpoint.pkl``, written atomically every ``checkpoint_every``
-        generations, at the end and when stopped.
-    resume : bool
-        Continue from ``checkpoint_dir/checkpoint.pkl`` (its fingerprint must match). A run
-        resumed to ``n_gen`` ends exactly as an uninterrupted run of ``n_gen`` generations.
-    fingerprint : mapping or None
-        Inputs that a resumed run must share with the checkpoint (the bounds, sizes and
-        seed are always included).
-    on_generation : callable or None
-        Called with a :class:`GenerationRecord` after every generation.
-    handle_interrupt : bool
-        Turn the first Ctrl-C into a clean stop after the current generation.
-    initial_X : array_like, shape (k, n_var), optional
-        Designs to start from (e.g. feasible points of a feasibility stage), clipped to
-        the box; the rest of the initial population is drawn uniformly in the box with a
-        generator seeded by ``seed``. At most ``pop_size`` rows are used.
-    checkpoint_name : str
-        File name of the checkpoint in ``checkpoint_dir``.
-
-    Returns
-    -------
-    NSGA2Run
-    """
-    t0 = time.perf_counter()
-    xl_a, xu_a = check_box(xl, xu, "optimisation")
-    for key, value, least in (("pop_size", pop_size, 4), ("n_gen", n_gen, 1),
-                              ("checkpoint_every", checkpoint_every, 1)):
-        if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < least:
-            raise InputError("optimisation", key, value, f"must be an integer >= {least}")
-    start = _initial_population(initial_X, xl_a, xu_a, int(pop_size), int(seed))
-    full_fp = {**(fingerprint or {}), "xl": xl_a, "xu": xu_a, "n_obj": n_obj,
-               "n_constr": n_constr, "pop_size": int(pop_size), "seed": int(seed),
-               "initial_X": start}
-    folder = None if checkpoint_dir is None else Path(checkpoint_dir)
-    if resume and folder is None:
-        raise InputError("optimisation", "resume", True, "needs a checkpoint folder")
-
-    problem = _batch_problem(function, xl_a, xu_a, n_obj, n_constr)
-    history: list[GenerationRecord] = []
-    resumed_from = 0
-    if resume and folder is not None:
-        state = read_checkpoint(folder, checkpoint_name)
-        _check_fingerprint(folder / checkpoint_name, state["fingerprint"], full_fp)
-        algorithm = state["algorithm"]
-        algorithm.problem = problem
-        history = list(state["history"])
-        resumed_from = len(history)
-        if resumed_from > n_gen:
-            raise InputError("command line", "--gen", n_gen,
-                             f"the checkpoint already holds {resumed_from} generations")
-    else:
-        from pymoo.core.termination import NoTermination
-
-        algorithm = _nsga2(int(pop_size), int(seed), start)
-        algorithm.setup(problem, termination=NoTermination(), verbose=False)
-
-    def save() -> None:
-        if folder is not None and history:
-            write_bytes(folder / checkpoint_name, _dump_state(algorithm, full_fp, history))
-
-    with _StopFlag() if handle_interrupt else _NoStop() as stop:
-        while len(history) < n_gen and not stop.requested:
-            algorithm.next()
-            history.append(_record(algorithm, n_obj))
-            if on_generation is not None:
-                on_generation(history[-1])
-            if len(history) % checkpoint_every == 0 and len(history) < n_gen:
-                save()
-    interrupted = len(history) < n_gen
-    save()
-
-    pop = algorithm.pop
-    opt = algorithm.opt
-    empty_g = np.zeros((len(pop), 0))
-    pop_G = pop.get("G") if n_constr else empty_g
-    opt_G = opt.get("G") if n_constr else np.zeros((len(opt), 0))
-    return NSGA2Run(
-        X=np.array(opt.get("X"), dtype=np.float64), F=np.array(opt.get("F"), dtype=np.float64),
-        G=np.array(opt_G, dtype=np.float64), CV=np.array(opt.get("CV"), dtype=np.float64).ravel(),
-        pop_X=np.array(pop.get("X"), dtype=np.float64),
-        pop_F=np.array(pop.get("F"), dtype=np.float64),
-        pop_G=np.array(pop_G, dtype=np.float64),
-        pop_CV=np.array(pop.get("CV"), dtype=np.float64).ravel(),
-        n_gen=len(history), n_eval=int(algorithm.evaluator.n_eval), history=tuple(history),
-        interrupted=interrupted, resumed_from=resumed_from, elapsed_s=time.perf_counter() - t0,
-    )
 
 
 # ---------------------------------------------------------------------------------------
@@ -1400,8 +1006,7 @@ def optimize(
 
 __all__ = [
     "DEFAULT_WEIGHTS", "OBJECTIVES", "PENALTY", "PUBLISHED_VARIABLES", "DesignSpace",
-    "ExactModel", "GenerationRecord", "ModelOutput", "NSGA2Run", "OptimizationResult",
-    "ResponseModel", "SurrogateError", "SurrogateModel", "compromise_index", "design_space",
-    "minimize_nsga2", "objectives", "optimize", "penalised", "read_checkpoint",
+    "ExactModel", "ModelOutput", "OptimizationResult", "ResponseModel", "SurrogateError",
+    "SurrogateModel", "compromise_index", "design_space", "objectives", "optimize", "penalised",
     "resolve_variables", "violation",
 ]

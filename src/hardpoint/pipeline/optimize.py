@@ -26,10 +26,9 @@ from hardpoint.io.corner_file import dump
 from hardpoint.io.files import atomic_path
 from hardpoint.kinematics.sweep import Sweep, sweep
 from hardpoint.names import RESPONSES
+from hardpoint.optim.nsga2 import CHECKPOINT_NAME, GenerationRecord
 from hardpoint.optim.optimize import (
-    CHECKPOINT_NAME,
     ExactModel,
-    GenerationRecord,
     ModelOutput,
     OptimizationResult,
     SurrogateModel,

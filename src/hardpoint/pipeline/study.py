@@ -39,7 +39,7 @@ from hardpoint.optim.constraints import (
     configured,
     used_responses,
 )
-from hardpoint.optim.optimize import CHECKPOINT_NAME
+from hardpoint.optim.nsga2 import CHECKPOINT_NAME
 from hardpoint.optim.robust import RobustSettings
 from hardpoint.pipeline.analyses import run_analyses
 from hardpoint.pipeline.drive import run_drive_wear
