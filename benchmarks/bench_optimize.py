@@ -35,7 +35,7 @@ from hardpoint.doe.sensitivity import doe_main_effects, select
 from hardpoint.io.corner_file import load_preset
 from hardpoint.kinematics.responses import evaluate_points
 from hardpoint.optim.constraints import DEFAULT_CONSTRAINTS
-from hardpoint.optim.nsga2 import minimize_nsga2
+from hardpoint.optim.nsga2 import NSGA2Settings, minimize_nsga2
 from hardpoint.optim.optimize import ExactModel, ModelOutput, optimize, resolve_variables
 
 
@@ -67,7 +67,8 @@ def pymoo_alone(n_var: int, n_obj: int, n_constr: int, pop: int, gen: int,
 
     t0, c0 = time.perf_counter(), time.process_time()
     minimize_nsga2(free, np.zeros(n_var), np.ones(n_var), n_obj=n_obj, n_constr=n_constr,
-                   pop_size=pop, n_gen=gen, seed=seed, handle_interrupt=False)
+                   settings=NSGA2Settings(population=pop, generations=gen, seed=seed,
+                                          handle_interrupt=False))
     return (time.perf_counter() - t0) / gen, (time.process_time() - c0) / gen
 
 
@@ -98,8 +99,9 @@ def main() -> None:
     selection_s = time.perf_counter() - t0
 
     t0, c0 = time.perf_counter(), time.process_time()
-    result = optimize(corner, space, travel_mm=travel, pop_size=args.pop, n_gen=args.gen,
-                      seed=args.seed, handle_interrupt=False, exact_model=model)
+    result = optimize(corner, space, travel_mm=travel, exact_model=model,
+                      nsga2=NSGA2Settings(population=args.pop, generations=args.gen,
+                                          seed=args.seed, handle_interrupt=False))
     seconds = time.perf_counter() - t0
     cpu_s = time.process_time() - c0
     pymoo_s, pymoo_cpu_s = pymoo_alone(space.n_variables, 2, DEFAULT_CONSTRAINTS.n_g + 1, args.pop,

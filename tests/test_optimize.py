@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import signal
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pytest
@@ -27,7 +27,7 @@ from hardpoint.optim.constraints import (
     Constraint,
     ConstraintSet,
 )
-from hardpoint.optim.nsga2 import minimize_nsga2
+from hardpoint.optim.nsga2 import NSGA2Settings, minimize_nsga2, read_checkpoint
 from hardpoint.optim.optimize import (
     PENALTY,
     ExactModel,
@@ -71,7 +71,7 @@ def test_zdt1_front_is_found() -> None:
     assert_allclose(front[:, 1], 1.0 - np.sqrt(front[:, 0]))
     n_var = 10
     run = minimize_nsga2(zdt1, np.zeros(n_var), np.ones(n_var), n_obj=2, n_constr=0,
-                         pop_size=100, n_gen=100, seed=1)
+                         settings=NSGA2Settings(population=100, generations=100, seed=1))
     assert run.n_gen == 100 and run.n_eval == 100 * 100
     assert igd(front, run.F) < 0.01
     # every reported design is on (or just above) the front, none below it
@@ -87,10 +87,11 @@ def constrained(X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def test_same_seed_same_result_other_seed_other_result() -> None:
-    kw = dict(n_obj=2, n_constr=1, pop_size=16, n_gen=12)
-    a = minimize_nsga2(constrained, np.zeros(3), np.ones(3), seed=5, **kw)
-    b = minimize_nsga2(constrained, np.zeros(3), np.ones(3), seed=5, **kw)
-    c = minimize_nsga2(constrained, np.zeros(3), np.ones(3), seed=6, **kw)
+    def run(seed: int):
+        return minimize_nsga2(constrained, np.zeros(3), np.ones(3), n_obj=2, n_constr=1,
+                              settings=NSGA2Settings(population=16, generations=12, seed=seed))
+
+    a, b, c = run(5), run(5), run(6)
     assert_array_equal(a.pop_X, b.pop_X)
     assert_array_equal(a.F, b.F)
     assert same_history(a.history, b.history)
@@ -112,16 +113,18 @@ def _interrupt_at(n_gen: int):
 
 
 def test_ctrl_c_stops_cleanly_and_resume_is_bit_identical(tmp_path) -> None:
-    kw = dict(n_obj=2, n_constr=1, pop_size=20, n_gen=25, seed=3)
-    full = minimize_nsga2(constrained, np.zeros(4), np.ones(4), **kw)
-    part = minimize_nsga2(constrained, np.zeros(4), np.ones(4), checkpoint_dir=tmp_path,
-                          checkpoint_every=4, on_generation=_interrupt_at(11), **kw)
+    kw = dict(n_obj=2, n_constr=1)
+    settings = NSGA2Settings(population=20, generations=25, seed=3)
+    full = minimize_nsga2(constrained, np.zeros(4), np.ones(4), settings=settings, **kw)
+    part = minimize_nsga2(constrained, np.zeros(4), np.ones(4), **kw, settings=replace(
+        settings, checkpoint_folder=tmp_path, checkpoint_every=4,
+        on_generation=_interrupt_at(11)))
     assert part.interrupted and part.n_gen == 11
     assert len(part.X) > 0 and np.isfinite(part.F).all()  # the best designs so far
     assert (tmp_path / "checkpoint.pkl").is_file()
     assert not list(tmp_path.glob(".checkpoint*"))  # no temporary files left behind
-    resumed = minimize_nsga2(constrained, np.zeros(4), np.ones(4), checkpoint_dir=tmp_path,
-                             resume=True, **kw)
+    resumed = minimize_nsga2(constrained, np.zeros(4), np.ones(4), **kw, settings=replace(
+        settings, checkpoint_folder=tmp_path, resume=True))
     assert resumed.resumed_from == 11 and resumed.n_gen == 25 and not resumed.interrupted
     for name in ("X", "F", "G", "CV", "pop_X", "pop_F", "pop_G", "pop_CV"):
         assert_array_equal(getattr(resumed, name), getattr(full, name), err_msg=name)
@@ -130,31 +133,83 @@ def test_ctrl_c_stops_cleanly_and_resume_is_bit_identical(tmp_path) -> None:
 
 
 def test_resume_refuses_other_inputs(tmp_path) -> None:
-    kw = dict(n_obj=2, n_constr=1, pop_size=8, n_gen=3)
-    minimize_nsga2(constrained, np.zeros(3), np.ones(3), seed=1, checkpoint_dir=tmp_path, **kw)
-    with pytest.raises(InputError, match="seed"):
-        minimize_nsga2(constrained, np.zeros(3), np.ones(3), seed=2, checkpoint_dir=tmp_path,
-                       resume=True, **kw)
+    kw = dict(n_obj=2, n_constr=1)
+    written = NSGA2Settings(population=8, generations=3, seed=1, checkpoint_folder=tmp_path)
+    minimize_nsga2(constrained, np.zeros(3), np.ones(3), settings=written, **kw)
+    again = replace(written, resume=True)
+    with pytest.raises(InputError, match=r"seed = 1: the checkpoint was written with a "
+                                         r"different seed \(now 2\)"):
+        minimize_nsga2(constrained, np.zeros(3), np.ones(3), settings=replace(again, seed=2),
+                       **kw)
+    with pytest.raises(InputError, match=r"population = 8: the checkpoint was written with a "
+                                         r"different population \(now 10\)"):
+        minimize_nsga2(constrained, np.zeros(3), np.ones(3),
+                       settings=replace(again, population=10), **kw)
     with pytest.raises(InputError, match="xu"):
-        minimize_nsga2(constrained, np.zeros(3), np.full(3, 2.0), seed=1,
-                       checkpoint_dir=tmp_path, resume=True, **kw)
+        minimize_nsga2(constrained, np.zeros(3), np.full(3, 2.0), settings=again, **kw)
     with pytest.raises(InputError, match="no checkpoint"):
-        minimize_nsga2(constrained, np.zeros(3), np.ones(3), seed=1,
-                       checkpoint_dir=tmp_path / "empty", resume=True, **kw)
+        minimize_nsga2(constrained, np.zeros(3), np.ones(3), **kw,
+                       settings=replace(again, checkpoint_folder=tmp_path / "empty"))
     (tmp_path / "bad").mkdir()
     (tmp_path / "bad" / "checkpoint.pkl").write_bytes(b"not a pickle")
     with pytest.raises(InputError, match="cannot be read"):
-        minimize_nsga2(constrained, np.zeros(3), np.ones(3), seed=1,
-                       checkpoint_dir=tmp_path / "bad", resume=True, **kw)
+        minimize_nsga2(constrained, np.zeros(3), np.ones(3), **kw,
+                       settings=replace(again, checkpoint_folder=tmp_path / "bad"))
+    # the settings that do not change the result may differ: more generations, another
+    # cadence, no Ctrl-C handling
+    more = minimize_nsga2(constrained, np.zeros(3), np.ones(3), **kw, settings=replace(
+        again, generations=5, checkpoint_every=2, handle_interrupt=False))
+    assert more.resumed_from == 3 and more.n_gen == 5
+    with pytest.raises(InputError, match="--generations = 4: the checkpoint already holds 5"):
+        minimize_nsga2(constrained, np.zeros(3), np.ones(3), settings=replace(
+            again, generations=4), **kw)
+
+
+def test_a_version_1_checkpoint_still_resumes_to_the_same_result(tmp_path, monkeypatch) -> None:
+    """Version 1 checkpoints fingerprinted the population as "pop_size" and pickled the
+    generation records from hardpoint.optim.optimize, where the driver lived then."""
+    import pickle
+
+    import hardpoint.optim.nsga2 as nsga2
+    import hardpoint.optim.optimize as optimize_module
+
+    kw = dict(n_obj=2, n_constr=1)
+    settings = NSGA2Settings(population=8, generations=5, seed=2, handle_interrupt=False)
+    full = minimize_nsga2(constrained, np.zeros(3), np.ones(3), settings=settings, **kw)
+    minimize_nsga2(constrained, np.zeros(3), np.ones(3), **kw,
+                   settings=replace(settings, generations=3, checkpoint_folder=tmp_path))
+    state = read_checkpoint(tmp_path)
+    fingerprint = dict(state["fingerprint"])
+    fingerprint["pop_size"] = fingerprint.pop("population")
+    with monkeypatch.context() as m:  # pickle the records under their old module
+        m.setattr(optimize_module, "GenerationRecord", nsga2.GenerationRecord, raising=False)
+        m.setattr(nsga2.GenerationRecord, "__module__", "hardpoint.optim.optimize")
+        old = pickle.dumps({**state, "format": ("hardpoint-nsga2-checkpoint", 1),
+                            "fingerprint": fingerprint})
+    assert b"hardpoint.optim.optimize" in old and b"pop_size" in old
+    (tmp_path / "checkpoint.pkl").write_bytes(old)
+    monkeypatch.delattr(optimize_module, "GenerationRecord", raising=False)
+    resumed = minimize_nsga2(constrained, np.zeros(3), np.ones(3), **kw,
+                             settings=replace(settings, checkpoint_folder=tmp_path, resume=True))
+    assert resumed.resumed_from == 3 and resumed.n_gen == 5
+    assert_array_equal(resumed.pop_X, full.pop_X)
+    assert same_history(resumed.history, full.history)
+    (tmp_path / "checkpoint.pkl").write_bytes(old)
+    with pytest.raises(InputError, match=r"population = 8: the checkpoint was written with a "
+                                         r"different population \(now 12\)"):
+        minimize_nsga2(constrained, np.zeros(3), np.ones(3), **kw, settings=replace(
+            settings, population=12, checkpoint_folder=tmp_path, resume=True))
 
 
 def test_bad_settings_are_input_errors() -> None:
     with pytest.raises(InputError, match="lower bound"):
         minimize_nsga2(zdt1, np.ones(2), np.zeros(2), n_obj=2, n_constr=0)
-    with pytest.raises(InputError, match="pop_size"):
-        minimize_nsga2(zdt1, np.zeros(2), np.ones(2), n_obj=2, n_constr=0, pop_size=2)
-    with pytest.raises(InputError, match="n_gen"):
-        minimize_nsga2(zdt1, np.zeros(2), np.ones(2), n_obj=2, n_constr=0, n_gen=0)
+    for key, bad in (("population", 2), ("generations", 0), ("checkpoint_every", 0),
+                     ("seed", -1), ("population", 10.0), ("generations", True)):
+        with pytest.raises(InputError, match=f"{key} = {bad!r}: must be an integer"):
+            NSGA2Settings(**{key: bad})
+    with pytest.raises(InputError, match="resume = True: needs a checkpoint folder"):
+        NSGA2Settings(resume=True)
 
 
 # -- pieces of the hardpoint problem -------------------------------------------------------
@@ -269,8 +324,9 @@ def test_no_feasible_design_reports_the_least_violating(rover) -> None:
     var = "lca_outer.z"
     model = LinearModel(rover, {"Cs": {var: 0.01}})  # Cs at most -3.3 within +/-20 mm
     impossible = ConstraintSet((Constraint("Cs", "Cs", lower=10.0, upper=11.0),))
-    res = optimize(rover, [var], constraints=impossible, exact_model=model, pop_size=12,
-                   n_gen=15, seed=2, handle_interrupt=False)
+    res = optimize(rover, [var], constraints=impossible, exact_model=model,
+                   nsga2=NSGA2Settings(population=12, generations=15, seed=2,
+                                       handle_interrupt=False))
     assert not res.any_feasible and not res.feasible.any()
     assert "no feasible" in res.message and "least-violating" in res.message
     assert "Cs>=10" in res.message
@@ -289,8 +345,10 @@ def test_failed_designs_never_crash_and_are_avoided(rover) -> None:
     z0 = rover.coordinate(var)
     # lower toe change with higher z, but designs above z0 + 5 mm cannot assemble
     model = LinearModel(rover, {"Tx": {var: -0.05}}, fail_variable=var, fail_above_mm=z0 + 5.0)
-    res = optimize(rover, [var], exact_model=model, pop_size=12, n_gen=15, seed=1,
-                   weights=(0.0, 1.0), constraints=PAPER_CONSTRAINTS, handle_interrupt=False)
+    res = optimize(rover, [var], exact_model=model, weights=(0.0, 1.0),
+                   constraints=PAPER_CONSTRAINTS,
+                   nsga2=NSGA2Settings(population=12, generations=15, seed=1,
+                                       handle_interrupt=False))
     assert res.any_feasible
     assert np.all(res.X[:, 0] <= z0 + 5.0)
     assert res.X[res.chosen, 0] == pytest.approx(z0 + 5.0, abs=0.05)
@@ -315,7 +373,8 @@ def test_best_bump_steer_with_only_tierod_inner_z_free(rover) -> None:
 
     only = ConstraintSet((Constraint("Tx-Ts", "Tx - Ts", lower=0.0),))
     res = optimize(corner, [var], constraints=only, weights=(0.0, 1.0), travel_mm=TRAVEL,
-                   pop_size=20, n_gen=40, seed=1, handle_interrupt=False)
+                   nsga2=NSGA2Settings(population=20, generations=40, seed=1,
+                                       handle_interrupt=False))
     assert res.any_feasible
     # "met" allows the feasibility tolerance (1e-6 deg below the bound): the root moves by
     # that much toe change, about 3e-6 mm of rack height here
@@ -336,8 +395,9 @@ SPEC_BOUNDS = {"Cs": (-4.0, -3.0), "Cx": (0.0, 1.0), "Ts": (-1.0, 0.0), "Tx": (1
 
 
 def test_chosen_design_of_a_short_run_meets_every_constraint(rover, tmp_path) -> None:
-    res = optimize(rover, "all", travel_mm=TRAVEL, pop_size=40, n_gen=40, seed=1,
-                   handle_interrupt=False)
+    res = optimize(rover, "all", travel_mm=TRAVEL,
+                   nsga2=NSGA2Settings(population=40, generations=40, seed=1,
+                                       handle_interrupt=False))
     assert res.any_feasible, res.message
     chosen = res.chosen_corner
     # the chosen design as a corner file, read back and re-simulated on its own
@@ -366,33 +426,41 @@ def test_chosen_design_of_a_short_run_meets_every_constraint(rover, tmp_path) ->
 
 
 def test_resumed_hardpoint_run_equals_uninterrupted(rover, tmp_path) -> None:
-    kw = dict(travel_mm=TRAVEL, pop_size=10, n_gen=6, seed=4, restarts=1)
+    kw = dict(travel_mm=TRAVEL, restarts=1)
+    settings = NSGA2Settings(population=10, generations=6, seed=4)
     variables = ["lca_outer.z", "tierod_inner.z", "tierod_outer.z"]
-    full = optimize(rover, variables, **kw)
-    part = optimize(rover, variables, checkpoint_dir=tmp_path, checkpoint_every=2,
-                    on_generation=_interrupt_at(3), **kw)
+    full = optimize(rover, variables, nsga2=settings, **kw)
+    part = optimize(rover, variables, **kw, nsga2=replace(
+        settings, checkpoint_folder=tmp_path, checkpoint_every=2,
+        on_generation=_interrupt_at(3)))
     assert part.interrupted and part.n_gen == 3 and "stopped after 3 of 6" in part.message
-    resumed = optimize(rover, variables, checkpoint_dir=tmp_path, resume=True, **kw)
+    resume = replace(settings, checkpoint_folder=tmp_path, resume=True)
+    resumed = optimize(rover, variables, nsga2=resume, **kw)
     assert_array_equal(resumed.X, full.X)
     assert_array_equal(resumed.F, full.F)
     assert_array_equal(resumed.G, full.G)
     assert resumed.chosen == full.chosen and same_history(resumed.history, full.history)
     with pytest.raises(InputError, match="variables"):
-        optimize(rover, variables[:2], checkpoint_dir=tmp_path, resume=True, **kw)
+        optimize(rover, variables[:2], nsga2=resume, **kw)
+    with pytest.raises(InputError, match="different seed"):
+        optimize(rover, variables, nsga2=replace(resume, seed=5), **kw)
 
 
 def test_run_interrupted_in_a_later_restart_resumes_to_the_same_result(rover,
                                                                       tmp_path) -> None:
-    kw = dict(travel_mm=TRAVEL, pop_size=10, n_gen=4, seed=2, restarts=2)
+    kw = dict(travel_mm=TRAVEL, restarts=2)
+    settings = NSGA2Settings(population=10, generations=4, seed=2)
     variables = ["lca_outer.z", "tierod_inner.z"]
-    full = optimize(rover, variables, **kw)
+    full = optimize(rover, variables, nsga2=settings, **kw)
     assert [r.seed for r in full.restarts] == [2, 3] and full.n_gen == 8
     # generation 6 of 8 is the second generation of the second restart
-    part = optimize(rover, variables, checkpoint_dir=tmp_path, checkpoint_every=1,
-                    on_generation=_interrupt_at(6), **kw)
+    part = optimize(rover, variables, **kw, nsga2=replace(
+        settings, checkpoint_folder=tmp_path, checkpoint_every=1,
+        on_generation=_interrupt_at(6)))
     assert part.interrupted and part.n_gen == 6
     assert (tmp_path / "checkpoint.pkl").is_file() and (tmp_path / "checkpoint-1.pkl").is_file()
-    resumed = optimize(rover, variables, checkpoint_dir=tmp_path, resume=True, **kw)
+    resumed = optimize(rover, variables, **kw,
+                       nsga2=replace(settings, checkpoint_folder=tmp_path, resume=True))
     assert not resumed.interrupted and resumed.n_gen == 8
     assert_array_equal(resumed.X, full.X)
     assert_array_equal(resumed.F, full.F)
@@ -409,8 +477,9 @@ def test_surrogate_mode_reports_only_exact_values(rover) -> None:
     # the paper's constraints: its seven responses are smooth enough for quadratic surfaces
     # (the stroke-wide guards are maxima over the stroke, kinked, and fit poorly)
     res = optimize(rover, space, mode="surrogate", surrogate=surrogate, travel_mm=TRAVEL,
-                   pop_size=12, n_gen=10, seed=1, constraints=PAPER_CONSTRAINTS,
-                   handle_interrupt=False)
+                   constraints=PAPER_CONSTRAINTS,
+                   nsga2=NSGA2Settings(population=12, generations=10, seed=1,
+                                       handle_interrupt=False))
     assert res.mode == "surrogate"
     exact = ExactModel(rover, TRAVEL)(space.to_points(res.X))
     predicted = fit.surfaces.predict(res.X)
@@ -422,14 +491,14 @@ def test_surrogate_mode_reports_only_exact_values(rover) -> None:
         assert stats.max_abs == pytest.approx(np.abs(err).max(), abs=1e-12)
         assert stats.mean == pytest.approx(err.mean(), abs=1e-12)
     assert_array_equal(res.F, objectives(exact.responses))
+    short = NSGA2Settings(population=8, generations=1)
     with pytest.raises(InputError, match="surrogate"):
-        optimize(rover, space, mode="surrogate", travel_mm=TRAVEL, pop_size=8, n_gen=1)
+        optimize(rover, space, mode="surrogate", travel_mm=TRAVEL, nsga2=short)
     with pytest.raises(InputError, match="caster_range_deg"):  # the default guards
-        optimize(rover, space, mode="surrogate", travel_mm=TRAVEL, pop_size=8, n_gen=1,
+        optimize(rover, space, mode="surrogate", travel_mm=TRAVEL, nsga2=short,
                  surrogate=surrogate)
     with pytest.raises(InputError, match="not variables of the surrogate"):
-        optimize(rover, ["lca_outer.z"], mode="surrogate", surrogate=surrogate, pop_size=8,
-                 n_gen=1)
+        optimize(rover, ["lca_outer.z"], mode="surrogate", surrogate=surrogate, nsga2=short)
 
 
 def test_designs_that_cannot_assemble_do_not_stop_the_run(rover) -> None:
@@ -442,7 +511,8 @@ def test_designs_that_cannot_assemble_do_not_stop_the_run(rover) -> None:
         return out
 
     res = optimize(rover, "all", half_range_mm=40.0, exact_model=counting, travel_mm=TRAVEL,
-                   pop_size=30, n_gen=3, seed=1, handle_interrupt=False)
+                   nsga2=NSGA2Settings(population=30, generations=3, seed=1,
+                                       handle_interrupt=False))
     failed = [f for out in seen for ok, f in zip(out.ok, out.failure, strict=True) if not ok]
     assert failed, "the wide box should contain designs that cannot assemble"
     assert all(isinstance(f, str) and f for f in failed)

@@ -191,8 +191,9 @@ def test_a_checkpoint_of_another_format_version_gets_a_clear_error(tmp_path: Pat
 
     (tmp_path / CHECKPOINT_NAME).write_bytes(pickle.dumps(
         {"format": ("hardpoint-nsga2-checkpoint", 0)}))
-    with pytest.raises(InputError, match=r"format version = 0: this hardpoint resumes version 1 "
-                                         r"checkpoints; start the run again without --resume"):
+    with pytest.raises(InputError, match=r"format version = 0: this hardpoint resumes version "
+                                         r"1 and 2 checkpoints; start the run again without "
+                                         r"--resume"):
         read_checkpoint(tmp_path)
     (tmp_path / CHECKPOINT_NAME).write_bytes(pickle.dumps({"format": ("something", 1)}))
     with pytest.raises(InputError, match="not a hardpoint NSGA-II checkpoint"):

@@ -11,6 +11,7 @@ from hardpoint.corner import Tolerances
 from hardpoint.errors import InputError
 from hardpoint.kinematics.responses import evaluate_points
 from hardpoint.optim.constraints import Constraint, ConstraintSet
+from hardpoint.optim.nsga2 import NSGA2Settings
 from hardpoint.optim.optimize import ModelOutput, penalised
 from hardpoint.optim.robust import (
     RobustModel,
@@ -109,8 +110,8 @@ def test_robust_optimize_reports_robust_values(rover) -> None:
     tol = Tolerances.uniform(0.3)
     result, model = robust_optimize(
         rover, "tierod_inner.z,uca_outer.z", settings, constraints=constraints,
-        tolerances=tol, travel_mm=TRAVEL, half_range_mm=2.0, pop_size=8, n_gen=3,
-        handle_interrupt=False)
+        tolerances=tol, travel_mm=TRAVEL, half_range_mm=2.0,
+        nsga2=NSGA2Settings(population=8, generations=3, handle_interrupt=False))
     assert result.g_names == ("yield>=0.75", "assembly")
     again = model.assess(result.space.to_points(result.X))
     np.testing.assert_array_equal(result.F, again.objectives)

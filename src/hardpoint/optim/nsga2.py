@@ -7,18 +7,20 @@ the hardpoint problem on top of it is :func:`hardpoint.optim.optimize.optimize`.
 
 Interrupting a run
 ------------------
-With ``handle_interrupt=True`` (the default, main thread only) the first Ctrl-C asks the
-run to stop after the generation in progress: the result holds the best designs so far
-and, with a checkpoint folder, a checkpoint of that generation is written. A second
-Ctrl-C interrupts at once (``KeyboardInterrupt``).
+With ``NSGA2Settings(handle_interrupt=True)`` (the default, main thread only) the first
+Ctrl-C asks the run to stop after the generation in progress: the result holds the best
+designs so far and, with a checkpoint folder, a checkpoint of that generation is written.
+A second Ctrl-C interrupts at once (``KeyboardInterrupt``).
 
 Checkpoints
 -----------
 ``DIR/checkpoint.pkl`` is a pickle of the pymoo algorithm (population, random generator
 state, counters) without the problem, plus a fingerprint of the inputs. Resuming checks
 the fingerprint and continues the same random sequence, so a resumed run ends with exactly
-the population of an uninterrupted run with the same seed. Only load checkpoints you wrote
-yourself: unpickling runs code.
+the population of an uninterrupted run with the same seed. The stable fields of
+:class:`NSGA2Settings` (population and seed, :meth:`NSGA2Settings.fingerprint`) are part of
+the fingerprint; the number of generations is not, so that a run can be resumed to more
+generations. Only load checkpoints you wrote yourself: unpickling runs code.
 """
 
 from __future__ import annotations
@@ -29,13 +31,14 @@ import signal
 import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint import defaults
 from hardpoint.errors import InputError
 from hardpoint.io.files import write_bytes
 from hardpoint.optim.feasibility import check_box
@@ -45,7 +48,9 @@ FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 
 CHECKPOINT_NAME = "checkpoint.pkl"
-_CHECKPOINT_FORMAT = ("hardpoint-nsga2-checkpoint", 1)
+_CHECKPOINT_FORMAT = ("hardpoint-nsga2-checkpoint", 2)
+"""Version 2: the population is fingerprinted as ``"population"`` (version 1: ``"pop_size"``,
+written when the driver lived in ``hardpoint.optim.optimize``; still read)."""
 
 
 BatchFunction = Callable[[FloatArray], tuple[FloatArray, FloatArray]]
@@ -77,6 +82,75 @@ class GenerationRecord:
     best_f: tuple[float, ...]
 
 
+def _check_integer(key: str, value: object, least: int) -> None:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < least:
+        raise InputError("optimisation", key, value, f"must be an integer >= {least}")
+
+
+@dataclass(frozen=True)
+class NSGA2Settings:
+    """How :func:`minimize_nsga2` runs: size, length, seed, checkpoints and callbacks.
+
+    Attributes
+    ----------
+    population : int
+        Population size (>= 4), default 100.
+    generations : int
+        Generations (>= 1; the initial population counts as the first), default 200.
+    seed : int
+        Seed of the algorithm's random generator (and of the top-up of given start
+        designs), default 1.
+    checkpoint_folder : Path or None
+        Folder for the checkpoint, written atomically every ``checkpoint_every``
+        generations, at the end and when stopped; None: no checkpoint.
+    checkpoint_every : int
+        Generations between checkpoints (>= 1), default 10.
+    resume : bool
+        Continue from the checkpoint in ``checkpoint_folder`` (its fingerprint must match).
+        A run resumed to ``generations`` ends exactly as an uninterrupted run of
+        ``generations`` generations.
+    on_generation : callable or None
+        Called with a :class:`GenerationRecord` after every generation (not compared).
+    handle_interrupt : bool
+        Turn the first Ctrl-C into a clean stop after the current generation.
+
+    Raises
+    ------
+    InputError
+        For a size, length, cadence or seed that is not an integer in range, or ``resume``
+        without a checkpoint folder.
+    """
+
+    population: int = defaults.POPULATION
+    generations: int = defaults.GENERATIONS
+    seed: int = defaults.SEED
+    checkpoint_folder: Path | None = None
+    checkpoint_every: int = defaults.CHECKPOINT_EVERY
+    resume: bool = False
+    on_generation: Callable[[GenerationRecord], None] | None = field(default=None,
+                                                                    compare=False)
+    handle_interrupt: bool = True
+
+    def __post_init__(self) -> None:
+        for key, least in (("population", 4), ("generations", 1), ("checkpoint_every", 1)):
+            _check_integer(key, getattr(self, key), least)
+        _check_integer("seed", self.seed, 0)
+        if self.checkpoint_folder is not None and not isinstance(self.checkpoint_folder, Path):
+            object.__setattr__(self, "checkpoint_folder", Path(self.checkpoint_folder))
+        if self.resume and self.checkpoint_folder is None:
+            raise InputError("optimisation", "resume", True, "needs a checkpoint folder")
+
+    def fingerprint(self) -> dict[str, int]:
+        """The settings a resumed run must share with its checkpoint: population and seed
+        (the generations may grow; folder, cadence, callback and Ctrl-C handling do not
+        change the result)."""
+        return {"population": int(self.population), "seed": int(self.seed)}
+
+
+DEFAULT_NSGA2 = NSGA2Settings()
+"""The default settings: population 100, 200 generations, seed 1, no checkpoint."""
+
+
 @by_value
 @dataclass(frozen=True)
 class NSGA2Run:
@@ -89,7 +163,7 @@ class NSGA2Run:
         the single least-violating design when none is feasible; shapes (n_opt, n_var),
         (n_opt, n_obj), (n_opt, n_constr), (n_opt,).
     pop_X, pop_F, pop_G, pop_CV : ndarray
-        The whole final population, shapes (pop_size, ...).
+        The whole final population, shapes (population, ...).
     n_gen, n_eval : int
         Generations completed and function evaluations.
     history : tuple of GenerationRecord
@@ -254,18 +328,34 @@ def read_checkpoint(folder: str | Path, name: str = CHECKPOINT_NAME) -> dict[str
         raise InputError("command line", "--resume", str(folder),
                          f"no checkpoint {name} in this folder")
     try:
-        state = pickle.loads(path.read_bytes())
+        with path.open("rb") as stream:
+            state = _CheckpointUnpickler(stream).load()
     except Exception as exc:  # a truncated or foreign file: report, do not crash
         raise InputError(str(path), "checkpoint", None, f"cannot be read ({exc})") from None
     fmt = state.get("format") if isinstance(state, dict) else None
-    if isinstance(fmt, tuple) and len(fmt) == 2 and fmt[0] == _CHECKPOINT_FORMAT[0] \
-            and fmt != _CHECKPOINT_FORMAT:
+    kind, version = _CHECKPOINT_FORMAT
+    if isinstance(fmt, tuple) and len(fmt) == 2 and fmt[0] == kind and fmt[1] not in (1, version):
         raise InputError(str(path), "format version", fmt[1],
-                         f"this hardpoint resumes version {_CHECKPOINT_FORMAT[1]} checkpoints; "
+                         f"this hardpoint resumes version 1 and {version} checkpoints; "
                          "start the run again without --resume")
-    if fmt != _CHECKPOINT_FORMAT:
+    if fmt == (kind, 1):  # the population was fingerprinted as "pop_size"
+        fp = dict(state.get("fingerprint", {}))
+        if "pop_size" in fp:
+            fp["population"] = fp.pop("pop_size")
+        state = {**state, "format": _CHECKPOINT_FORMAT, "fingerprint": fp}
+    elif fmt != _CHECKPOINT_FORMAT:
         raise InputError(str(path), "format", None, "not a hardpoint NSGA-II checkpoint")
     return dict(state)
+
+
+class _CheckpointUnpickler(pickle.Unpickler):
+    """Finds :class:`GenerationRecord` in version 1 checkpoints, written when the driver
+    lived in ``hardpoint.optim.optimize``."""
+
+    def find_class(self, module: str, name: str) -> Any:
+        if (module, name) == ("hardpoint.optim.optimize", "GenerationRecord"):
+            return GenerationRecord
+        return super().find_class(module, name)
 
 
 def _same(a: Any, b: Any) -> bool:
@@ -296,15 +386,8 @@ def minimize_nsga2(
     *,
     n_obj: int,
     n_constr: int,
-    pop_size: int = 100,
-    n_gen: int = 200,
-    seed: int = 1,
-    checkpoint_dir: str | Path | None = None,
-    checkpoint_every: int = 10,
-    resume: bool = False,
+    settings: NSGA2Settings = DEFAULT_NSGA2,
     fingerprint: Mapping[str, Any] | None = None,
-    on_generation: Callable[[GenerationRecord], None] | None = None,
-    handle_interrupt: bool = True,
     initial_X: npt.ArrayLike | None = None,
     checkpoint_name: str = CHECKPOINT_NAME,
 ) -> NSGA2Run:
@@ -320,28 +403,17 @@ def minimize_nsga2(
         Variable bounds.
     n_obj, n_constr : int
         Numbers of objectives and inequality constraints.
-    pop_size, n_gen, seed : int
-        Population size, generations (the initial population counts as the first) and the
-        seed of the algorithm's random generator.
-    checkpoint_dir : path or None
-        Folder for ``checkpoint.pkl``, written atomically every ``checkpoint_every``
-        generations, at the end and when stopped.
-    resume : bool
-        Continue from ``checkpoint_dir/checkpoint.pkl`` (its fingerprint must match). A run
-        resumed to ``n_gen`` ends exactly as an uninterrupted run of ``n_gen`` generations.
+    settings : NSGA2Settings
+        Population, generations, seed, checkpoints, resume, callback and Ctrl-C handling.
     fingerprint : mapping or None
-        Inputs that a resumed run must share with the checkpoint (the bounds, sizes and
-        seed are always included).
-    on_generation : callable or None
-        Called with a :class:`GenerationRecord` after every generation.
-    handle_interrupt : bool
-        Turn the first Ctrl-C into a clean stop after the current generation.
+        Inputs that a resumed run must share with the checkpoint (the bounds, sizes, the
+        start designs and :meth:`NSGA2Settings.fingerprint` are always included).
     initial_X : array_like, shape (k, n_var), optional
         Designs to start from (e.g. feasible points of a feasibility stage), clipped to
         the box; the rest of the initial population is drawn uniformly in the box with a
-        generator seeded by ``seed``. At most ``pop_size`` rows are used.
+        generator seeded by ``settings.seed``. At most ``settings.population`` rows are used.
     checkpoint_name : str
-        File name of the checkpoint in ``checkpoint_dir``.
+        File name of the checkpoint in ``settings.checkpoint_folder``.
 
     Returns
     -------
@@ -349,22 +421,16 @@ def minimize_nsga2(
     """
     t0 = time.perf_counter()
     xl_a, xu_a = check_box(xl, xu, "optimisation")
-    for key, value, least in (("pop_size", pop_size, 4), ("n_gen", n_gen, 1),
-                              ("checkpoint_every", checkpoint_every, 1)):
-        if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < least:
-            raise InputError("optimisation", key, value, f"must be an integer >= {least}")
-    start = _initial_population(initial_X, xl_a, xu_a, int(pop_size), int(seed))
+    pop_size, n_gen, seed = int(settings.population), int(settings.generations), int(settings.seed)
+    start = _initial_population(initial_X, xl_a, xu_a, pop_size, seed)
     full_fp = {**(fingerprint or {}), "xl": xl_a, "xu": xu_a, "n_obj": n_obj,
-               "n_constr": n_constr, "pop_size": int(pop_size), "seed": int(seed),
-               "initial_X": start}
-    folder = None if checkpoint_dir is None else Path(checkpoint_dir)
-    if resume and folder is None:
-        raise InputError("optimisation", "resume", True, "needs a checkpoint folder")
+               "n_constr": n_constr, **settings.fingerprint(), "initial_X": start}
+    folder = settings.checkpoint_folder
 
     problem = _batch_problem(function, xl_a, xu_a, n_obj, n_constr)
     history: list[GenerationRecord] = []
     resumed_from = 0
-    if resume and folder is not None:
+    if settings.resume and folder is not None:
         state = read_checkpoint(folder, checkpoint_name)
         _check_fingerprint(folder / checkpoint_name, state["fingerprint"], full_fp)
         algorithm = state["algorithm"]
@@ -372,25 +438,25 @@ def minimize_nsga2(
         history = list(state["history"])
         resumed_from = len(history)
         if resumed_from > n_gen:
-            raise InputError("command line", "--gen", n_gen,
+            raise InputError("command line", "--generations", n_gen,
                              f"the checkpoint already holds {resumed_from} generations")
     else:
         from pymoo.core.termination import NoTermination
 
-        algorithm = _nsga2(int(pop_size), int(seed), start)
+        algorithm = _nsga2(pop_size, seed, start)
         algorithm.setup(problem, termination=NoTermination(), verbose=False)
 
     def save() -> None:
         if folder is not None and history:
             write_bytes(folder / checkpoint_name, _dump_state(algorithm, full_fp, history))
 
-    with _StopFlag() if handle_interrupt else _NoStop() as stop:
+    with _StopFlag() if settings.handle_interrupt else _NoStop() as stop:
         while len(history) < n_gen and not stop.requested:
             algorithm.next()
             history.append(_record(algorithm, n_obj))
-            if on_generation is not None:
-                on_generation(history[-1])
-            if len(history) % checkpoint_every == 0 and len(history) < n_gen:
+            if settings.on_generation is not None:
+                settings.on_generation(history[-1])
+            if len(history) % settings.checkpoint_every == 0 and len(history) < n_gen:
                 save()
     interrupted = len(history) < n_gen
     save()
@@ -412,5 +478,5 @@ def minimize_nsga2(
     )
 
 
-__all__ = ["CHECKPOINT_NAME", "BatchFunction", "GenerationRecord", "NSGA2Run", "minimize_nsga2",
-           "read_checkpoint"]
+__all__ = ["CHECKPOINT_NAME", "DEFAULT_NSGA2", "BatchFunction", "GenerationRecord", "NSGA2Run",
+           "NSGA2Settings", "minimize_nsga2", "read_checkpoint"]

@@ -16,7 +16,6 @@ import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
@@ -41,7 +40,14 @@ from hardpoint.optim.feasibility import (
     improve,
     next_steps,
 )
-from hardpoint.optim.nsga2 import CHECKPOINT_NAME, GenerationRecord, NSGA2Run, minimize_nsga2
+from hardpoint.optim.nsga2 import (
+    CHECKPOINT_NAME,
+    DEFAULT_NSGA2,
+    GenerationRecord,
+    NSGA2Run,
+    NSGA2Settings,
+    minimize_nsga2,
+)
 from hardpoint.values import by_value
 
 if TYPE_CHECKING:
@@ -717,18 +723,11 @@ def optimize(
     surrogate: ResponseModel | None = None,
     exact_model: ResponseModel | None = None,
     travel_mm: npt.ArrayLike | None = None,
-    pop_size: int = 100,
-    n_gen: int = 200,
-    seed: int = 1,
+    nsga2: NSGA2Settings = DEFAULT_NSGA2,
     restarts: int = RESTARTS,
     feasibility_starts: int = FEASIBILITY_STARTS,
     extend_variables: bool = False,
     tolerance: Tolerance = DEFAULT_TOLERANCE,
-    checkpoint_dir: str | Path | None = None,
-    checkpoint_every: int = 10,
-    resume: bool = False,
-    on_generation: Callable[[GenerationRecord], None] | None = None,
-    handle_interrupt: bool = True,
     model_id: str = "",
 ) -> OptimizationResult:
     """Optimise the hardpoints of ``corner`` for small camber and toe change with NSGA-II.
@@ -742,8 +741,8 @@ def optimize(
        checked remedies are computed (:func:`~hardpoint.optim.feasibility.next_steps`);
        with ``extend_variables`` the first "add a variable" remedy that is feasible is
        applied (repeatedly, up to three variables) and said in ``notes``.
-    2. **NSGA-II**, ``restarts`` independent runs with seeds ``seed, seed + 1, ...``, their
-       optimum sets merged.
+    2. **NSGA-II**, ``restarts`` independent runs with seeds ``nsga2.seed, nsga2.seed + 1,
+       ...``, their optimum sets merged.
     3. **Decision**: the merged designs are re-simulated exactly; among the feasible
        non-dominated ones the compromise (:func:`compromise_index`) is chosen, else the
        least-violating design.
@@ -773,10 +772,15 @@ def optimize(
         The exact evaluation; default ``ExactModel(corner, travel_mm)``.
     travel_mm : array_like or None
         Travel samples of the exact sweeps, mm; default -120..120 mm in 241 points.
-    pop_size, n_gen, seed : int
-        Population, generations and seed of each NSGA-II run (as :func:`minimize_nsga2`).
+    nsga2 : NSGA2Settings
+        Population, generations, seed, checkpoints, resume, callback and Ctrl-C handling of
+        each NSGA-II run (as :func:`~hardpoint.optim.nsga2.minimize_nsga2`); the seed also
+        seeds the feasibility stage. Restart ``r`` runs with seed ``nsga2.seed + r`` and
+        checkpoints to ``checkpoint-<r>.pkl`` (restart 0: ``checkpoint.pkl``);
+        ``on_generation`` sees generations counted over all restarts.
     restarts : int
-        Independent NSGA-II runs (seeds ``seed .. seed + restarts - 1``), fronts merged.
+        Independent NSGA-II runs (seeds ``nsga2.seed .. nsga2.seed + restarts - 1``),
+        fronts merged.
     feasibility_starts : int
         Starts of the feasibility stage; 0 skips it (random initial population).
     extend_variables : bool
@@ -784,10 +788,6 @@ def optimize(
         constraints (meant for variables chosen by a screen, not for a user's list).
     tolerance : Tolerance
         How far outside a bound still counts as met (deg, mm, N·mm).
-    checkpoint_dir, checkpoint_every, resume, on_generation, handle_interrupt
-        As in :func:`minimize_nsga2`; restart ``r > 0`` checkpoints to
-        ``checkpoint-<r>.pkl``. ``on_generation`` sees generations counted over all
-        restarts.
     model_id : str
         A label of the surrogate that a resumed run must share (e.g. its file's hash).
 
@@ -838,6 +838,7 @@ def optimize(
                              "surrogate does not predict them; fit it with them")
 
     # 1. feasibility stage (exact model), possibly extending a screened variable set
+    seed, n_gen = nsga2.seed, nsga2.generations
     given_variables = space.variables
     feasibility: FeasibilityResult | None = None
     steps: tuple[NextStep, ...] = ()
@@ -900,22 +901,21 @@ def optimize(
         offset = r * n_gen
 
         def progress(record: GenerationRecord, offset: int = offset) -> None:
-            if on_generation is not None:
-                on_generation(replace(record, n_gen=record.n_gen + offset))
+            if nsga2.on_generation is not None:
+                nsga2.on_generation(replace(record, n_gen=record.n_gen + offset))
 
         name = CHECKPOINT_NAME if r == 0 else f"checkpoint-{r}.pkl"
+        folder = nsga2.checkpoint_folder
         # a run interrupted in restart r left no checkpoint for the later restarts
-        resume_r = resume and (r == 0 or (checkpoint_dir is not None
-                                          and (Path(checkpoint_dir) / name).is_file()))
+        resume_r = nsga2.resume and (r == 0 or (folder is not None
+                                                and (folder / name).is_file()))
         run = minimize_nsga2(
             evaluate, space.lower_mm, space.upper_mm, n_obj=len(objective_expressions),
             n_constr=len(g_names),
-            pop_size=pop_size, n_gen=n_gen, seed=seed + r, checkpoint_dir=checkpoint_dir,
-            checkpoint_every=checkpoint_every, resume=resume_r,
+            settings=replace(nsga2, seed=seed + r, resume=resume_r, on_generation=progress),
             fingerprint=_fingerprint(corner, space, constraints, objective_expressions, mode,
                                      travel, model_id, tolerance),
-            on_generation=progress, handle_interrupt=handle_interrupt, initial_X=initial,
-            checkpoint_name=name,
+            initial_X=initial, checkpoint_name=name,
         )
         runs.append(run)
         records.append(RestartRecord(seed=seed + r, n_gen=run.n_gen, n_eval=run.n_eval,
@@ -992,7 +992,7 @@ def optimize(
         any_feasible=any_feasible, message=message, baseline=corner,
         baseline_responses=base_r, baseline_F=F_all[0], constraints=constraints,
         g_names=g_names, objectives=objective_expressions, weights=weights_t, mode=mode,
-        seed=seed, pop_size=pop_size,
+        seed=seed, pop_size=nsga2.population,
         n_gen=sum(run.n_gen for run in runs), n_eval=sum(run.n_eval for run in runs),
         interrupted=interrupted,
         elapsed_s=sum(run.elapsed_s for run in runs), space=space,

@@ -26,7 +26,7 @@ from hardpoint.io.corner_file import dump
 from hardpoint.io.files import atomic_path
 from hardpoint.kinematics.sweep import Sweep, sweep
 from hardpoint.names import RESPONSES
-from hardpoint.optim.nsga2 import CHECKPOINT_NAME, GenerationRecord
+from hardpoint.optim.nsga2 import CHECKPOINT_NAME, GenerationRecord, NSGA2Settings
 from hardpoint.optim.optimize import (
     ExactModel,
     ModelOutput,
@@ -207,10 +207,12 @@ def run_optimize(corner: Corner, options: OptimizeOptions, out: str | Path, *,
     result = optimize(
         corner, space, constraints=options.constraints, weights=options.weights,
         exact_model=exact, mode=options.mode, objective_expressions=options.objectives,
-        surrogate=surrogate, travel_mm=travel, pop_size=options.population,
-        n_gen=options.generations, seed=options.seed, checkpoint_dir=folder,
-        checkpoint_every=options.checkpoint_every, resume=options.resume,
-        on_generation=on_generation, model_id=model_id, restarts=options.restarts,
+        surrogate=surrogate, travel_mm=travel,
+        nsga2=NSGA2Settings(population=options.population, generations=options.generations,
+                            seed=options.seed, checkpoint_folder=folder,
+                            checkpoint_every=options.checkpoint_every, resume=options.resume,
+                            on_generation=on_generation),
+        model_id=model_id, restarts=options.restarts,
         feasibility_starts=options.feasibility_starts, tolerance=options.tolerance,
         # a screened set may be widened when it cannot meet the constraints; a user's
         # own list of variables is kept as given
