@@ -38,31 +38,41 @@ def _legend(ax, count: int) -> None:  # type: ignore[no-untyped-def]
         ax.legend(fontsize="small")
 
 
+def _left_right(ax, x, left, right, name: str) -> None:  # type: ignore[no-untyped-def]
+    """The left side solid and the right side dashed."""
+    ax.plot(x, left, label=f"{name} left")
+    ax.plot(x, right, "--", label=f"{name} right")
+
+
+def _finish(fig: Figure, axes: list, ylabels: Sequence[str],  # type: ignore[type-arg]
+            xlabels: str | Sequence[str], count: int) -> Figure:
+    """Label every panel (one x label for all, or one per panel) and add the legends of
+    ``count`` overlaid results."""
+    xs = [xlabels] * len(axes) if isinstance(xlabels, str) else list(xlabels)
+    for ax, ylabel, xlabel in zip(axes, ylabels, xs, strict=True):
+        ax.set_ylabel(ylabel)
+        ax.set_xlabel(xlabel)
+        _legend(ax, count)
+    return fig
+
+
 def roll_figure(rolls: Sequence[Roll], labels: Sequence[str]) -> Figure:
     """Roll: wheel travels, camber to the ground, roll steer, roll centre, track, stiffness."""
     fig, axes = _panels(6)
     for r, name in zip(rolls, labels, strict=True):
         x = r.roll_deg
-        axes[0].plot(x, r.left_travel_mm, label=f"{name} left")
-        axes[0].plot(x, r.right_travel_mm, "--", label=f"{name} right")
-        axes[1].plot(x, r.left_camber_ground_deg, label=f"{name} left")
-        axes[1].plot(x, r.right_camber_ground_deg, "--", label=f"{name} right")
-        axes[2].plot(x, r.left_toe_deg, label=f"{name} left")
-        axes[2].plot(x, r.right_toe_deg, "--", label=f"{name} right")
+        _left_right(axes[0], x, r.left_travel_mm, r.right_travel_mm, name)
+        _left_right(axes[1], x, r.left_camber_ground_deg, r.right_camber_ground_deg, name)
+        _left_right(axes[2], x, r.left_toe_deg, r.right_toe_deg, name)
         axes[3].plot(r.roll_center_y_mm, r.roll_center_height_mm, label=name)
         axes[4].plot(x, r.track_change_mm, label=name)
         axes[5].plot(x, r.roll_stiffness_n_m_per_deg, label=name)
-    titles = [("wheel travel, mm (jounce +)", "roll, deg (right side down +)"),
-              ("camber to the ground, deg", "roll, deg"),
-              ("toe, deg (toe-in +): roll steer", "roll, deg"),
-              ("roll-centre height above ground, mm", "roll-centre y, mm (right +)"),
-              ("track change, mm", "roll, deg"),
-              ("roll stiffness, N m/deg", "roll, deg")]
-    for ax, (ylabel, xlabel) in zip(axes, titles, strict=True):
-        ax.set_ylabel(ylabel)
-        ax.set_xlabel(xlabel)
-        _legend(ax, len(rolls))
-    return fig
+    ylabels = ["wheel travel, mm (jounce +)", "camber to the ground, deg",
+               "toe, deg (toe-in +): roll steer", "roll-centre height above ground, mm",
+               "track change, mm", "roll stiffness, N m/deg"]
+    xlabels = ["roll, deg (right side down +)", "roll, deg", "roll, deg",
+               "roll-centre y, mm (right +)", "roll, deg", "roll, deg"]
+    return _finish(fig, axes, ylabels, xlabels, len(rolls))
 
 
 def steer_figure(steers: Sequence[Steer], labels: Sequence[str]) -> Figure:
@@ -70,24 +80,17 @@ def steer_figure(steers: Sequence[Steer], labels: Sequence[str]) -> Figure:
     fig, axes = _panels(6)
     for s, name in zip(steers, labels, strict=True):
         x = s.rack_mm
-        axes[0].plot(x, s.left.steer_deg, label=f"{name} left")
-        axes[0].plot(x, s.right.steer_deg, "--", label=f"{name} right")
+        _left_right(axes[0], x, s.left.steer_deg, s.right.steer_deg, name)
         axes[1].plot(x, s.ackermann_pct, label=name)
         axes[2].plot(x, s.left.scrub_radius_mm, label=f"{name} left")
         axes[2].plot(x, s.left.trail_mm, ":", label=f"{name} left trail")
-        axes[3].plot(x, s.left.camber_deg, label=f"{name} left")
-        axes[3].plot(x, s.right.camber_deg, "--", label=f"{name} right")
-        axes[4].plot(x, s.left.jacking_mm, label=f"{name} left")
-        axes[4].plot(x, s.right.jacking_mm, "--", label=f"{name} right")
+        _left_right(axes[3], x, s.left.camber_deg, s.right.camber_deg, name)
+        _left_right(axes[4], x, s.left.jacking_mm, s.right.jacking_mm, name)
         axes[5].plot(x, s.steer_gain_deg_per_mm, label=name)
     ylabels = ["road-wheel angle, deg (left turn +)", "Ackermann, %",
                "scrub radius / trail, mm", "camber, deg (top outboard +)",
                "jacking at fixed arms, mm (body up +)", "steer gain, deg/mm"]
-    for ax, ylabel in zip(axes, ylabels, strict=True):
-        ax.set_ylabel(ylabel)
-        ax.set_xlabel("rack travel, mm (+y)")
-        _legend(ax, len(steers))
-    return fig
+    return _finish(fig, axes, ylabels, "rack travel, mm (+y)", len(steers))
 
 
 def anti_figure(antis: Sequence[AntiGeometry], labels: Sequence[str]) -> Figure:
@@ -104,11 +107,7 @@ def anti_figure(antis: Sequence[AntiGeometry], labels: Sequence[str]) -> Figure:
         axes[3].plot(t, a.contact_x_shift_mm, "--", label=f"{name} contact point")
     ylabels = ["anti, %", "side-view IC height above ground, mm",
                "side-view IC x from contact, mm (rearward +)", "wheel recession, mm (rearward +)"]
-    for ax, ylabel in zip(axes, ylabels, strict=True):
-        ax.set_ylabel(ylabel)
-        ax.set_xlabel("wheel travel, mm (jounce +)")
-        _legend(ax, len(antis))
-    return fig
+    return _finish(fig, axes, ylabels, "wheel travel, mm (jounce +)", len(antis))
 
 
 def rates_figure(rates: Sequence[Rates], labels: Sequence[str]) -> Figure:
@@ -123,11 +122,7 @@ def rates_figure(rates: Sequence[Rates], labels: Sequence[str]) -> Figure:
         axes[3].plot(t, r.body_frequency_hz, label=f"{name} body")
         axes[3].plot(t, r.wheel_hop_frequency_hz, "--", label=f"{name} wheel hop")
     ylabels = ["motion ratio, -", "wheel force, N", "rate, N/mm", "natural frequency, Hz"]
-    for ax, ylabel in zip(axes, ylabels, strict=True):
-        ax.set_ylabel(ylabel)
-        ax.set_xlabel("wheel travel, mm (jounce +)")
-        _legend(ax, len(rates))
-    return fig
+    return _finish(fig, axes, ylabels, "wheel travel, mm (jounce +)", len(rates))
 
 
 def map_figure(grid: SteerMap, design: int = 0,
