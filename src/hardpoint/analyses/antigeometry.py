@@ -38,6 +38,7 @@ from hardpoint.analyses.common import (
     contact_on_ground,
     design_contact_point,
     first_failure,
+    increasing_grid,
     require_vehicle,
     solve_corner,
 )
@@ -125,13 +126,8 @@ class AntiGeometry:
 def _check(travel_mm: npt.ArrayLike | None, axle: str) -> FloatArray:
     if axle not in AXLES:
         raise InputError("anti", "axle", axle, "must be 'front' or 'rear'")
-    travel = DEFAULT_TRAVEL_MM if travel_mm is None else np.atleast_1d(
-        np.asarray(travel_mm, dtype=np.float64))
-    if (travel.ndim != 1 or travel.size < 1 or not np.all(np.isfinite(travel))
-            or np.any(np.diff(travel) <= 0.0)):
-        raise InputError("anti", "travel_mm", travel_mm,
-                         "must be strictly increasing finite mm")
-    return travel
+    return increasing_grid(travel_mm, DEFAULT_TRAVEL_MM, "anti", "travel_mm",
+                           "must be strictly increasing finite mm")
 
 
 def anti_geometry(corner: Corner, travel_mm: npt.ArrayLike | None = None, *,

@@ -10,7 +10,7 @@ same wheel travel and at the opposite rack travel, see :func:`mirror`.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -265,6 +265,25 @@ def design_contact_point(corner: Corner) -> FloatArray:
     return contact_on_ground(wc, s, corner.wheel.loaded_radius_mm, np.array([0.0, 0.0, 1.0]))
 
 
+def increasing_grid(values: npt.ArrayLike | None, default: FloatArray, source: str, key: str,
+                    problem: str, *, least: int = 1,
+                    also: Callable[[FloatArray], bool] | None = None) -> FloatArray:
+    """An analysis grid (travel, rack, roll): ``values`` (``default`` when None) as a 1-D
+    float array of at least ``least`` finite, strictly increasing values that also pass
+    ``also``.
+
+    Raises
+    ------
+    InputError
+        ``source: key = values: problem`` otherwise.
+    """
+    grid = default if values is None else np.atleast_1d(np.asarray(values, dtype=np.float64))
+    if (grid.ndim != 1 or grid.size < least or not np.all(np.isfinite(grid))
+            or np.any(np.diff(grid) <= 0.0) or (also is not None and not also(grid))):
+        raise InputError(source, key, values, problem)
+    return grid
+
+
 __all__ = ["VELOCITY_STEP_MM", "PoseTriplet", "contact_on_ground", "design_contact_point",
-           "first_failure", "ground_normal", "knuckle_frame", "mirror", "require_vehicle",
-           "solve_corner", "take", "with_vehicle"]
+           "first_failure", "ground_normal", "increasing_grid", "knuckle_frame", "mirror",
+           "require_vehicle", "solve_corner", "take", "with_vehicle"]

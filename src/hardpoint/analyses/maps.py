@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.analyses.common import increasing_grid
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError
 from hardpoint.kinematics.sweep import sweep_batch
@@ -78,12 +79,8 @@ class SteerMap:
 
 
 def _grid(values: npt.ArrayLike | None, default: FloatArray, key: str) -> FloatArray:
-    arr = default if values is None else np.atleast_1d(np.asarray(values, dtype=np.float64))
-    if (arr.ndim != 1 or arr.size < 2 or not np.all(np.isfinite(arr))
-            or np.any(np.diff(arr) <= 0.0)):
-        raise InputError("maps", key, values,
-                         "must be at least two strictly increasing finite values, mm")
-    return arr
+    return increasing_grid(values, default, "maps", key,
+                           "must be at least two strictly increasing finite values, mm", least=2)
 
 
 def steer_map(corner: Corner, travel_mm: npt.ArrayLike | None = None,

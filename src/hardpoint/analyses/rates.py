@@ -35,9 +35,9 @@ import numpy as np
 import numpy.typing as npt
 from scipy.optimize import brentq
 
-from hardpoint.analyses.common import solve_corner
+from hardpoint.analyses.common import increasing_grid, solve_corner
 from hardpoint.corner import Corner
-from hardpoint.errors import InputError, KinematicsError
+from hardpoint.errors import KinematicsError
 from hardpoint.kinematics.sweep import DEFAULT_TRAVEL_MM
 from hardpoint.names import POINT_INDEX
 from hardpoint.values import by_value
@@ -246,13 +246,9 @@ class Rates:
 
 
 def _check_travel(travel_mm: npt.ArrayLike | None) -> FloatArray:
-    travel = DEFAULT_TRAVEL_MM if travel_mm is None else np.atleast_1d(
-        np.asarray(travel_mm, dtype=np.float64))
-    if (travel.ndim != 1 or travel.size < 2 or not np.all(np.isfinite(travel))
-            or np.any(np.diff(travel) <= 0.0) or not travel[0] <= 0.0 <= travel[-1]):
-        raise InputError("rates", "travel_mm", travel_mm,
-                         "must be strictly increasing finite mm containing 0 (the design)")
-    return travel
+    return increasing_grid(travel_mm, DEFAULT_TRAVEL_MM, "rates", "travel_mm",
+                           "must be strictly increasing finite mm containing 0 (the design)",
+                           least=2, also=lambda travel: bool(travel[0] <= 0.0 <= travel[-1]))
 
 
 def _wheel_force_at(corner: Corner, spring: SpringModel, x: float) -> float:

@@ -46,13 +46,14 @@ from hardpoint.analyses.common import (
     dot,
     first_failure,
     ground_normal,
+    increasing_grid,
     mirror,
     solve_corner,
     take,
 )
 from hardpoint.analyses.rates import SpringModel, spring_model
 from hardpoint.corner import Corner
-from hardpoint.errors import InputError, KinematicsError
+from hardpoint.errors import KinematicsError
 from hardpoint.kinematics import alignment
 from hardpoint.kinematics.solver import FAIL_UNREACHED, OK
 from hardpoint.names import POINT_INDEX
@@ -139,13 +140,9 @@ class Roll:
 
 
 def _check_roll(roll_deg: npt.ArrayLike | None) -> FloatArray:
-    roll = DEFAULT_ROLL_DEG if roll_deg is None else np.atleast_1d(
-        np.asarray(roll_deg, dtype=np.float64))
-    if (roll.ndim != 1 or roll.size < 1 or not np.all(np.isfinite(roll))
-            or np.any(np.diff(roll) <= 0.0) or np.any(np.abs(roll) >= 45.0)):
-        raise InputError("roll", "roll_deg", roll_deg,
-                         "must be strictly increasing finite angles within (-45, 45) deg")
-    return roll
+    return increasing_grid(roll_deg, DEFAULT_ROLL_DEG, "roll", "roll_deg",
+                           "must be strictly increasing finite angles within (-45, 45) deg",
+                           also=lambda roll: bool(np.all(np.abs(roll) < 45.0)))
 
 
 class _Axle:

@@ -36,6 +36,7 @@ import numpy.typing as npt
 from hardpoint.analyses.common import (
     design_contact_point,
     first_failure,
+    increasing_grid,
     require_vehicle,
     solve_corner,
     take,
@@ -150,12 +151,8 @@ class Steer:
 
 
 def _check(rack_mm: npt.ArrayLike | None, travel_mm: float) -> FloatArray:
-    rack = DEFAULT_RACK_MM if rack_mm is None else np.atleast_1d(
-        np.asarray(rack_mm, dtype=np.float64))
-    if (rack.ndim != 1 or rack.size < 2 or not np.all(np.isfinite(rack))
-            or np.any(np.diff(rack) <= 0.0)):
-        raise InputError("steer", "rack_mm", rack_mm,
-                         "must be at least two strictly increasing finite values, mm")
+    rack = increasing_grid(rack_mm, DEFAULT_RACK_MM, "steer", "rack_mm",
+                           "must be at least two strictly increasing finite values, mm", least=2)
     if not np.isfinite(travel_mm):
         raise InputError("steer", "travel_mm", travel_mm, "must be finite")
     return rack
