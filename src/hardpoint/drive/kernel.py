@@ -215,6 +215,23 @@ def _road(xpos, prof, dx, nx):  # type: ignore[no-untyped-def]  # pragma: no cov
     return prof[i] + slope * (xpos - i * dx), slope
 
 
+@nb.njit(cache=True, inline="always")  # inlined in numba's IR: as fast as the stages by hand
+def _stage(zs, vs, zu, vu, dzs, dvs, dzu, dvu, k, r, rdot, p, mr_row, s_row, t0, th, nt):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """One RK4 stage: the state ``(zs, vs, zu, vu) + k (dzs, dvs, dzu, dvu)`` on road height
+    ``r`` and rate ``rdot``; returns its velocities and accelerations ``(vs, as, vu, au)``,
+    the tyre load and the regime code."""
+    zs_k = zs + k * dzs
+    vs_k = vs + k * dvs
+    zu_k = zu + k * dzu
+    vu_k = vu + k * dvu
+    fs, fz, _x, _f, _d, code = _forces(zs_k, vs_k, zu_k, vu_k, r, rdot, p, mr_row, s_row, t0,
+                                       th, nt)
+    ms = p[P_MS]
+    mu = p[P_MU]
+    g = p[P_G]
+    return vs_k, (fs - ms * g) / ms, vu_k, (fz - fs - mu * g) / mu, fz, code
+
+
 @nb.njit(cache=True)
 def _rk4_step(zs, vs, zu, vu, as1, au1, fz1, code1, xpos, v, h, prof, dx, nx, p, mr_row,  # type: ignore[no-untyped-def]
               s_row, t0, th, nt):  # pragma: no cover
@@ -226,35 +243,14 @@ def _rk4_step(zs, vs, zu, vu, as1, au1, fz1, code1, xpos, v, h, prof, dx, nx, p,
     the load whose impulse the step applies, so that the mean tyre load over a drive obeys
     the momentum balance of the integrated motion exactly.
     """
-    ms = p[P_MS]
-    mu = p[P_MU]
-    g = p[P_G]
     r, sl = _road(xpos + v * 0.5 * h, prof, dx, nx)
-    zs2 = zs + 0.5 * h * vs
-    vs2 = vs + 0.5 * h * as1
-    zu2 = zu + 0.5 * h * vu
-    vu2 = vu + 0.5 * h * au1
-    fs2, fz2, _x, _f, _d, c2 = _forces(zs2, vs2, zu2, vu2, r, v * sl, p, mr_row, s_row, t0,
-                                       th, nt)
-    as2 = (fs2 - ms * g) / ms
-    au2 = (fz2 - fs2 - mu * g) / mu
-    zs3 = zs + 0.5 * h * vs2
-    vs3 = vs + 0.5 * h * as2
-    zu3 = zu + 0.5 * h * vu2
-    vu3 = vu + 0.5 * h * au2
-    fs3, fz3, _x, _f, _d, c3 = _forces(zs3, vs3, zu3, vu3, r, v * sl, p, mr_row, s_row, t0,
-                                       th, nt)
-    as3 = (fs3 - ms * g) / ms
-    au3 = (fz3 - fs3 - mu * g) / mu
+    vs2, as2, vu2, au2, fz2, c2 = _stage(zs, vs, zu, vu, vs, as1, vu, au1, 0.5 * h, r, v * sl,
+                                         p, mr_row, s_row, t0, th, nt)
+    vs3, as3, vu3, au3, fz3, c3 = _stage(zs, vs, zu, vu, vs2, as2, vu2, au2, 0.5 * h, r,
+                                         v * sl, p, mr_row, s_row, t0, th, nt)
     r, sl = _road(xpos + v * h, prof, dx, nx)
-    zs4 = zs + h * vs3
-    vs4 = vs + h * as3
-    zu4 = zu + h * vu3
-    vu4 = vu + h * au3
-    fs4, fz4, _x, _f, _d, c4 = _forces(zs4, vs4, zu4, vu4, r, v * sl, p, mr_row, s_row, t0,
-                                       th, nt)
-    as4 = (fs4 - ms * g) / ms
-    au4 = (fz4 - fs4 - mu * g) / mu
+    vs4, as4, vu4, au4, fz4, c4 = _stage(zs, vs, zu, vu, vs3, as3, vu3, au3, h, r, v * sl, p,
+                                         mr_row, s_row, t0, th, nt)
     zs_n = zs + h / 6.0 * (vs + 2.0 * vs2 + 2.0 * vs3 + vs4)
     vs_n = vs + h / 6.0 * (as1 + 2.0 * as2 + 2.0 * as3 + as4)
     zu_n = zu + h / 6.0 * (vu + 2.0 * vu2 + 2.0 * vu3 + vu4)
