@@ -252,6 +252,14 @@ def _load_state(data: object) -> st.EditState:
         raise BadRequest(f"invalid page state: {exc}") from None
 
 
+def _sent_design(data: object) -> tuple[Corner, np.ndarray]:
+    """The baseline and the points of the design the page sent (a bad one: 400)."""
+    try:
+        return st.design_from_json(data)
+    except st.InvalidState as exc:
+        raise BadRequest(f"invalid design: {exc}") from None
+
+
 def _slider(variable: str, baseline: Corner, points: np.ndarray, range_mm: float) -> html.Div:
     base = baseline.coordinate(variable)
     value = baseline.with_points(points).coordinate(variable)
@@ -446,10 +454,7 @@ def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
     def load_design(data: Any) -> tuple[Corner, np.ndarray, Evaluation]:
         """Check the design sent by the page and evaluate it (the tables and the 3-D view
         ask for the same design one after the other: the second gets it from the cache)."""
-        try:
-            baseline, points = st.design_from_json(data)
-        except st.InvalidState as exc:
-            raise BadRequest(f"invalid design: {exc}") from None
+        baseline, points = _sent_design(data)
         return baseline, points, _evaluated(data["baseline"], tuple(points.ravel().tolist()))
 
     @app.callback(
@@ -459,10 +464,7 @@ def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
         State("design", "data"),
     )
     def _sliders(selected: Any, _loaded: Any, data: Any) -> list[html.Div]:
-        try:
-            baseline, points = st.design_from_json(data)
-        except st.InvalidState as exc:
-            raise BadRequest(f"invalid design: {exc}") from None
+        baseline, points = _sent_design(data)
         if selected is None:
             selected = []
         if not isinstance(selected, list) or not all(v in DESIGN_VARIABLES for v in selected):
@@ -543,10 +545,7 @@ def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
             raise BadRequest("unknown download format")
         if not any(isinstance(c, int) and c > 0 for c in (clicks or [])):
             return dash.no_update
-        try:
-            baseline, points = st.design_from_json(data)
-        except st.InvalidState as exc:
-            raise BadRequest(f"invalid design: {exc}") from None
+        baseline, points = _sent_design(data)
         fmt = str(trigger["fmt"])
         corner = baseline.with_points(points)
         name = _SAFE_NAME.sub("_", corner.name).strip("._") or "corner"
