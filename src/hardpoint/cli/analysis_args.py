@@ -58,6 +58,19 @@ def write_csv(table, path: Path) -> None:  # type: ignore[no-untyped-def]
         table.to_csv(tmp, index=False, float_format="%.10g")
 
 
+def write_outputs(table, figure, out: Path, name: str) -> str:  # type: ignore[no-untyped-def]
+    """Write ``out/<name>.csv`` (the pandas ``table``, as :func:`write_csv`) and
+    ``out/<name>.png`` (the matplotlib ``figure``); returns the line naming both, which
+    the command prints last."""
+    from hardpoint.plotting import save
+
+    out.mkdir(parents=True, exist_ok=True)
+    csv, png = out / f"{name}.csv", out / f"{name}.png"
+    write_csv(table, csv)
+    save(figure, png)
+    return f"wrote {csv} and {png}"
+
+
 def warn(command: str, message: str) -> None:
     """One warning line on stderr (the command still writes what it solved)."""
     print(f"hardpoint {command}: warning: {message}", file=sys.stderr)

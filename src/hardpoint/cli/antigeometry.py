@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from hardpoint.cli.analysis_args import add_vehicle_args, corner_and_source, write_csv
+from hardpoint.cli.analysis_args import add_vehicle_args, corner_and_source, write_outputs
 from hardpoint.cli.common import (
     add_corner_args,
     add_out_arg,
@@ -35,14 +35,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
 
 def run(args: argparse.Namespace) -> int:
     from hardpoint.analyses.antigeometry import ANTI_NAMES, anti_geometry
-    from hardpoint.plotting import save
     from hardpoint.plotting.analyses import anti_figure
 
     corner, source = corner_and_source(args, KEYS)
     result = anti_geometry(corner, parse_travel(args.travel), axle=args.axle, source=source)
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_csv(result.to_pandas(), args.out / "anti.csv")
-    save(anti_figure([result], [corner.name]), args.out / "anti.png")
+    wrote = write_outputs(result.to_pandas(), anti_figure([result], [corner.name]),
+                          args.out, "anti")
     v = corner.vehicle
     names = ANTI_NAMES[args.axle]
     print(f"{corner.name} ({args.axle} axle): wheelbase {v.wheelbase_mm:g} mm, CG height "
@@ -57,5 +55,5 @@ def run(args: argparse.Namespace) -> int:
         body = result.at_design(f"{name}_body_pct")
         print(f"  {name.replace('_', '-')} ({case}) at design: {knuckle:+.2f} % with the torque "
               f"at the knuckle, {body:+.2f} % at the body")
-    print(f"wrote {args.out / 'anti.csv'} and {args.out / 'anti.png'}")
+    print(wrote)
     return 0

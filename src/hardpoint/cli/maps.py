@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from hardpoint.cli.analysis_args import corner_and_source, parse_range, warn, write_csv
+from hardpoint.cli.analysis_args import corner_and_source, parse_range, warn, write_outputs
 from hardpoint.cli.common import add_corner_args, add_out_arg
 
 
@@ -27,15 +27,12 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from hardpoint.analyses.maps import MAP_METRICS, steer_map
-    from hardpoint.plotting import save
     from hardpoint.plotting.analyses import map_figure
 
     corner, _ = corner_and_source(args, ())
     grid = steer_map(corner, parse_range(args.travel, "--travel", "mm"),
                      parse_range(args.rack_mm, "--rack-mm", "mm"))
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_csv(grid.to_pandas(), args.out / "maps.csv")
-    save(map_figure(grid), args.out / "maps.png")
+    wrote = write_outputs(grid.to_pandas(), map_figure(grid), args.out, "maps")
     print(f"{corner.name}: {grid.travel_mm.size} travel x {grid.rack_mm.size} rack points, "
           f"{int(grid.ok.sum())} of {grid.ok.size} solved")
     for m in MAP_METRICS:
@@ -44,5 +41,5 @@ def run(args: argparse.Namespace) -> int:
     failure = grid.first_failure()
     if failure:
         warn("maps", failure)
-    print(f"wrote {args.out / 'maps.csv'} and {args.out / 'maps.png'}")
+    print(wrote)
     return 0

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from hardpoint.cli.analysis_args import add_vehicle_args, corner_and_source, write_csv
+from hardpoint.cli.analysis_args import add_vehicle_args, corner_and_source, write_outputs
 from hardpoint.cli.common import (
     add_corner_args,
     add_out_arg,
@@ -31,14 +31,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
 
 def run(args: argparse.Namespace) -> int:
     from hardpoint.analyses.rates import rates
-    from hardpoint.plotting import save
     from hardpoint.plotting.analyses import rates_figure
 
     corner, _ = corner_and_source(args, KEYS)
     result = rates(corner, parse_travel(args.travel))
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_csv(result.to_pandas(), args.out / "rates.csv")
-    save(rates_figure([result], [corner.name]), args.out / "rates.png")
+    wrote = write_outputs(result.to_pandas(), rates_figure([result], [corner.name]),
+                          args.out, "rates")
     s = result.static
     print(f"{corner.name}: spring {result.spring.stiffness_n_per_mm:g} N/mm, corner load "
           f"{s.corner_load_n:.1f} N (sprung mass x gravity)")
@@ -49,5 +47,5 @@ def run(args: argparse.Namespace) -> int:
           f" Hz, wheel hop {result.at_design('wheel_hop_frequency_hz'):.3f} Hz")
     print(f"  static check: spring force needed {s.required_spring_force_n:.1f} N, has "
           f"{s.spring_force_n:.1f} N; {s.note}")
-    print(f"wrote {args.out / 'rates.csv'} and {args.out / 'rates.png'}")
+    print(wrote)
     return 0

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from hardpoint.cli.analysis_args import corner_and_source, parse_range, warn, write_csv
+from hardpoint.cli.analysis_args import corner_and_source, parse_range, warn, write_outputs
 from hardpoint.cli.common import add_corner_args, add_out_arg
 
 
@@ -24,14 +24,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
 
 def run(args: argparse.Namespace) -> int:
     from hardpoint.analyses.roll import roll_analysis
-    from hardpoint.plotting import save
     from hardpoint.plotting.analyses import roll_figure
 
     corner, _ = corner_and_source(args, ())
     result = roll_analysis(corner, parse_range(args.roll_deg, "--roll-deg", "deg"))
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_csv(result.to_pandas(), args.out / "roll.csv")
-    save(roll_figure([result], [corner.name]), args.out / "roll.png")
+    wrote = write_outputs(result.to_pandas(), roll_figure([result], [corner.name]),
+                          args.out, "roll")
     c = result.coefficients
     print(f"{corner.name}: roll {result.roll_deg[0]:+.2f} .. {result.roll_deg[-1]:+.2f} deg, "
           f"{result.roll_deg.size} points")
@@ -43,5 +41,5 @@ def run(args: argparse.Namespace) -> int:
     print(f"  roll stiffness at zero roll {c['roll_stiffness_n_m_per_deg']:.1f} N m/deg")
     if result.failure:
         warn("roll", result.failure)
-    print(f"wrote {args.out / 'roll.csv'} and {args.out / 'roll.png'}")
+    print(wrote)
     return 0

@@ -9,7 +9,7 @@ from hardpoint.cli.analysis_args import (
     corner_and_source,
     parse_range,
     warn,
-    write_csv,
+    write_outputs,
 )
 from hardpoint.cli.common import add_corner_args, add_out_arg
 from hardpoint.errors import InputError
@@ -38,7 +38,6 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from hardpoint.analyses.steer import steer_analysis
-    from hardpoint.plotting import save
     from hardpoint.plotting.analyses import steer_figure
 
     corner, source = corner_and_source(args, KEYS)
@@ -46,9 +45,8 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("command line", "--travel", args.travel, "must be finite")
     result = steer_analysis(corner, parse_range(args.rack_mm, "--rack-mm", "mm"),
                             travel_mm=args.travel, source=source)
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_csv(result.to_pandas(), args.out / "steer.csv")
-    save(steer_figure([result], [corner.name]), args.out / "steer.png")
+    wrote = write_outputs(result.to_pandas(), steer_figure([result], [corner.name]),
+                          args.out, "steer")
     print(f"{corner.name}: rack {result.rack_mm[0]:+.1f} .. {result.rack_mm[-1]:+.1f} mm at "
           f"travel {result.travel_mm:+.1f} mm, wheelbase {corner.vehicle.wheelbase_mm:g} mm")
     for row in result.at_lock().values():
@@ -64,5 +62,5 @@ def run(args: argparse.Namespace) -> int:
     print(f"  largest steering-axis jacking (left wheel, fixed arms) {jack:.3f} mm")
     if result.failure:
         warn("steer", result.failure)
-    print(f"wrote {args.out / 'steer.csv'} and {args.out / 'steer.png'}")
+    print(wrote)
     return 0
