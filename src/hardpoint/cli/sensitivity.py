@@ -13,7 +13,7 @@ import time
 from typing import TYPE_CHECKING
 
 from hardpoint.cli.common import add_corner_args, add_out_arg, add_space_args, add_travel_arg
-from hardpoint.defaults import SELECTION_RESPONSES, SENSITIVITY_METHODS, THRESHOLD_PCT
+from hardpoint.defaults import SEED, SELECTION_RESPONSES, SENSITIVITY_METHODS, THRESHOLD_PCT
 
 if TYPE_CHECKING:
     from hardpoint.pipeline.options import SensitivityOptions
@@ -39,7 +39,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     p.add_argument("--samples", type=int, default=None, metavar="N",
                    help="morris: trajectories (default 20); sobol: base sample, a power of "
                         "two (default 256); not used by doe")
-    p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    p.add_argument("--seed", type=int, default=SEED, help=f"random seed (default {SEED})")
     p.add_argument("--threshold", type=float, default=THRESHOLD_PCT, metavar="PCT",
                    help=f"selection threshold, %% (default {THRESHOLD_PCT:g})")
     p.add_argument("--by", default=None, metavar="R1,R2,...",

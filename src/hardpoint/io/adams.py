@@ -156,12 +156,24 @@ def _units(blocks: dict[str, _Block], source: str, notes: list[str]) -> tuple[De
     return factor, angle_unit
 
 
-def _check_columns(block: _Block, expected: tuple[str, ...], source: str) -> None:
+def _table_rows(block: _Block, expected: tuple[str, ...], source: str
+                ) -> list[tuple[list[str], int, str]]:
+    """The rows of a table block, ``(tokens, line, where)``, once its column header and the
+    number of values of every row are checked."""
     got = tuple(c.lower() for c in block.columns)
     if got[:len(expected)] != expected:
         raise InputError(f"{source}, line {block.columns_line or block.line}",
                          f"[{block.name}] columns", " ".join(block.columns) or "(none)",
                          f"expected {{{' '.join(expected)}}}")
+    rows = []
+    for tokens, line in block.rows:
+        where = f"{source}, line {line}"
+        if len(tokens) != len(expected):
+            raise InputError(where, f"[{block.name}] row", " ".join(tokens),
+                             f"expected {len(expected)} values ({' '.join(expected)}), "
+                             f"got {len(tokens)}")
+        rows.append((tokens, line, where))
+    return rows
 
 
 def _symmetry(token: str, where: str, name: str) -> str:
@@ -180,14 +192,8 @@ def _number(token: str, where: str, key: str) -> Decimal:
 
 
 def _hardpoint_rows(block: _Block, factor: Decimal, source: str) -> list[PointRow]:
-    _check_columns(block, HARDPOINT_COLUMNS, source)
     rows = []
-    for tokens, line in block.rows:
-        where = f"{source}, line {line}"
-        if len(tokens) != len(HARDPOINT_COLUMNS):
-            raise InputError(where, "[HARDPOINT] row", " ".join(tokens),
-                             f"expected {len(HARDPOINT_COLUMNS)} values "
-                             f"({' '.join(HARDPOINT_COLUMNS)}), got {len(tokens)}")
+    for tokens, line, where in _table_rows(block, HARDPOINT_COLUMNS, source):
         name = _unquote(tokens[0])
         sym = _symmetry(tokens[1], where, name.strip())
         xyz = tuple(to_mm(_number(t, where, f"[HARDPOINT] {name.strip()!r} {axis}_value"),
@@ -203,16 +209,10 @@ def _parameters(block: _Block | None, angle_unit: str, source: str, side: str | 
                 data: FileData) -> None:
     if block is None or not block.rows:
         return
-    _check_columns(block, PARAMETER_COLUMNS, source)
     wanted = {**dict.fromkeys(CAMBER_NAMES, "static_camber_deg"),
               **dict.fromkeys(TOE_NAMES, "static_toe_deg")}
     take = side or "left"
-    for tokens, line in block.rows:
-        where = f"{source}, line {line}"
-        if len(tokens) != len(PARAMETER_COLUMNS):
-            raise InputError(where, "[PARAMETER] row", " ".join(tokens),
-                             f"expected {len(PARAMETER_COLUMNS)} values "
-                             f"({' '.join(PARAMETER_COLUMNS)}), got {len(tokens)}")
+    for tokens, _line, where in _table_rows(block, PARAMETER_COLUMNS, source):
         name = normalise(_unquote(tokens[0]))
         prefix = re.match(r"^pv([lrs])_", name)
         sym = _unquote(tokens[1]).strip().lower()
