@@ -26,8 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from hardpoint.io.corner_file import load_preset
 from hardpoint.kinematics.solver import solve
+from workload import perturbed_designs
 
 try:
     from hardpoint.kinematics.oracle import solve_pose_by_pose  # type: ignore[import-not-found]
@@ -46,11 +46,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()
 
-    corner = load_preset("lunar-rover")
-    rng = np.random.default_rng(args.seed)
-    points = np.repeat(corner.points[None], args.designs, axis=0)
-    points[:, :8] += rng.uniform(-20.0, 20.0, (args.designs, 8, 3))
-    travel = np.linspace(-120.0, 120.0, args.travel)
+    _, points, travel = perturbed_designs(args.designs, args.travel, args.seed)
 
     solve(points[:2], travel)  # compile (or load the numba cache) outside the timing
     solve(points[:2], travel, method="secant")

@@ -22,10 +22,10 @@ import time
 
 import numpy as np
 
-from hardpoint.io.corner_file import load_preset
 from hardpoint.kinematics.response_kernel import FusedResponses
 from hardpoint.kinematics.responses import evaluate_points
 from hardpoint.names import RESPONSE_UNITS, RESPONSES
+from workload import perturbed_designs
 
 
 def main() -> None:
@@ -37,11 +37,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()
 
-    corner = load_preset("lunar-rover")
-    rng = np.random.default_rng(args.seed)
-    points = np.repeat(corner.points[None], args.designs, axis=0)
-    points[:, :8] += rng.uniform(-20.0, 20.0, (args.designs, 8, 3))
-    travel = np.linspace(-120.0, 120.0, args.travel)
+    corner, points, travel = perturbed_designs(args.designs, args.travel, args.seed)
 
     kernel = FusedResponses(corner, travel)  # compiles / loads the cache, sweeps the baseline
     kernel(points[:2])
