@@ -419,6 +419,19 @@ def forces_at(params_row, mr_row, s_row, t0, th, state, road, road_rate, out):  
         out[i, 7] = fz - params_row[P_KT] * bottom if code & R_BOTTOMED else 0.0
 
 
+@nb.njit(cache=True, inline="always")  # inlined in numba's IR, as if written in place
+def _cell(x, x0, h, n_t):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """Interval ``j`` and fraction ``u`` of ``x`` on the uniform grid ``x0 + j h`` of ``n_t``
+    samples, held at the ends: the value is ``row[j] (1 - u) + row[j + 1] u``."""
+    f = (x - x0) / h
+    if f < 0.0:
+        f = 0.0
+    elif f > n_t - 1.0:
+        f = n_t - 1.0
+    j = min(int(f), n_t - 2)
+    return j, f - j
+
+
 @nb.njit(cache=True, parallel=True)
 def interp_rows(x, x0, h, tables, out):  # type: ignore[no-untyped-def]  # pragma: no cover
     """Row-wise linear interpolation on a uniform grid, held at the ends.
@@ -428,13 +441,7 @@ def interp_rows(x, x0, h, tables, out):  # type: ignore[no-untyped-def]  # pragm
     k, n_d, n_t = tables.shape
     for d in nb.prange(n_d):
         for i in range(x.shape[1]):
-            f = (x[d, i] - x0) / h
-            if f < 0.0:
-                f = 0.0
-            elif f > n_t - 1.0:
-                f = n_t - 1.0
-            j = min(int(f), n_t - 2)
-            u = f - j
+            j, u = _cell(x[d, i], x0, h, n_t)
             for q in range(k):
                 out[q, d, i] = tables[q, d, j] * (1.0 - u) + tables[q, d, j + 1] * u
 
@@ -512,13 +519,7 @@ def wear_pass(record, lane_design, lane_speed, x0, h, x_end, tables, tyre, signe
                 continue
             rate = record[lane, C_WHEEL_V, i] - record[lane, C_BODY_V, i]
             fz = record[lane, C_FZ, i]
-            f = (x - x0) / h
-            if f < 0.0:
-                f = 0.0
-            elif f > n_t - 1.0:
-                f = n_t - 1.0
-            j = min(int(f), n_t - 2)
-            u = f - j
+            j, u = _cell(x, x0, h, n_t)
             camber = tables[0, d, j] * (1.0 - u) + tables[0, d, j + 1] * u
             toe = tables[1, d, j] * (1.0 - u) + tables[1, d, j + 1] * u
             dydz = tables[2, d, j] * (1.0 - u) + tables[2, d, j + 1] * u
