@@ -132,3 +132,6 @@ TOLERANCE_SAMPLER = "sobol"
 TOLERANCE_METHODS: tuple[str, ...] = ("regression", "sobol")
 TOLERANCE_METHOD = "regression"
 """Contributions of a tolerance study: regression on the samples or Sobol indices."""
+
+FIGURE_WORKERS = 2
+"""Background processes that draw and write a study's PNG figures while it computes."""

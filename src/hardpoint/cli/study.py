@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from hardpoint.cli.common import add_force_arg
+from hardpoint.defaults import FIGURE_WORKERS
 from hardpoint.errors import InputError
 from hardpoint.names import PRESETS
 
@@ -37,6 +38,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     p.add_argument("--resume", action="store_true",
                    help="continue the NSGA-II runs from their checkpoints in DIR (after an "
                         "interruption, or with more generations); the other stages rerun")
+    p.add_argument("--figure-workers", metavar="N", type=int, default=FIGURE_WORKERS,
+                   help="processes that draw the PNG figures while the stages compute "
+                        f"(default {FIGURE_WORKERS}; 0: draw each where it is saved)")
     p.set_defaults(func=run)
 
 
@@ -116,8 +120,12 @@ def run(args: argparse.Namespace) -> int:
             console.print(f"[green]done[/green] in {seconds:.1f} s")
 
     try:
+        if args.figure_workers < 0:
+            raise InputError("command line", "--figure-workers", args.figure_workers,
+                             "must be 0 or more")
         finished = run_study(settings, args.out, resume=args.resume, log=print,
-                             on_stage=on_stage, on_done=on_done)
+                             on_stage=on_stage, on_done=on_done,
+                             figure_workers=args.figure_workers)
     finally:
         while beat:
             beat.pop().stop()
@@ -125,6 +133,9 @@ def run(args: argparse.Namespace) -> int:
     for title, seconds in finished.times:
         print(f"  {title:<28} {seconds:7.1f} s")
     print(f"  {'total':<28} {finished.elapsed_s:7.1f} s")
+    if finished.figures:
+        print(f"  ({finished.figures} PNG figures drawn by {args.figure_workers} background "
+              f"processes meanwhile, {finished.figure_cpu_s:.1f} s of CPU time)")
     from hardpoint.report.study_report import outcome_lines
 
     console.rule("[bold]outcome")

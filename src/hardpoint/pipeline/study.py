@@ -22,13 +22,15 @@ single command (so every artefact of those commands is there):
 
 from __future__ import annotations
 
+import dataclasses
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from hardpoint.analyses.maps import SteerGuards
+from hardpoint.defaults import FIGURE_WORKERS
 from hardpoint.errors import HardpointError
 from hardpoint.io.corner_file import load as load_corner
 from hardpoint.io.study_file import StudySettings
@@ -59,6 +61,7 @@ from hardpoint.pipeline.options import (
 from hardpoint.pipeline.sensitivity import Log, quiet, run_sensitivity
 from hardpoint.pipeline.sweep import run_sweep
 from hardpoint.pipeline.wear import run_compare, run_wear
+from hardpoint.plotting.background import FigurePool
 
 StageOptions = (SweepOptions | WearOptions | SensitivityOptions | FitOptions | OptimizeOptions
                 | DriveWearOptions | AnalysesOptions)
@@ -90,6 +93,10 @@ class StudyRun:
     elapsed_s : float
     report : Path
         ``out/report.html``.
+    figures : int
+        PNG figures drawn by the background processes (0 when ``figure_workers=0``).
+    figure_cpu_s : float
+        CPU time those processes spent drawing them, s.
     """
 
     settings: StudySettings
@@ -97,6 +104,8 @@ class StudyRun:
     times: tuple[tuple[str, float], ...]
     elapsed_s: float
     report: Path = field(default_factory=Path)
+    figures: int = 0
+    figure_cpu_s: float = 0.0
 
 
 def study_constraints(settings: StudySettings) -> ConstraintSet:
@@ -190,7 +199,7 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
               log: Log = quiet,
               on_stage: Callable[[int, int, Stage], None] | None = None,
               on_done: Callable[[int, int, Stage, Any, float], None] | None = None,
-              ) -> StudyRun:
+              figure_workers: int = FIGURE_WORKERS) -> StudyRun:
     """Run every stage of the study into ``out`` and write ``out/report.html``.
 
     Parameters
@@ -205,17 +214,31 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
     on_stage, on_done : callable, optional
         Called before each stage with ``(k, n, stage)`` and after it with
         ``(k, n, stage, outcome, seconds)`` (``n`` counts the report as the last stage).
+    figure_workers : int
+        Processes that draw and write the PNG figures while the stages compute
+        (:class:`~hardpoint.plotting.background.FigurePool`; the same files); 0 draws each
+        figure where it is saved. The report stage waits for the last of them.
 
     Raises
     ------
     HardpointError
         Naming the stage that failed.
     """
-    from hardpoint.report.study_report import write_report
-
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     stages = study_stages(settings, folder, resume=resume)
+    if figure_workers == 0:
+        return _run_stages(settings, folder, stages, log, on_stage, on_done)
+    with FigurePool(figure_workers) as pool:
+        run = _run_stages(settings, folder, stages, log, on_stage, on_done)
+    return dataclasses.replace(run, figures=pool.figures, figure_cpu_s=pool.worker_cpu_s)
+
+
+def _run_stages(settings: StudySettings, folder: Path, stages: Sequence[Stage], log: Log,
+                on_stage: Callable[[int, int, Stage], None] | None,
+                on_done: Callable[[int, int, Stage, Any, float], None] | None) -> StudyRun:
+    from hardpoint.report.study_report import write_report
+
     n = len(stages) + 1
     started = time.perf_counter()
     times: list[tuple[str, float]] = []

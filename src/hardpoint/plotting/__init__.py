@@ -20,6 +20,22 @@ class PlotFontWarning(UserWarning):
 def save(fig: Figure, path: str | os.PathLike[str], dpi: int = 120) -> None:
     """Save ``fig`` to ``path`` atomically (format from the suffix).
 
+    Inside a :class:`hardpoint.plotting.background.FigurePool` the figure is handed to a
+    worker process that writes the same file (the same bytes) while the caller goes on;
+    otherwise it is written here, now (:func:`save_now`).
+    """
+    from hardpoint.plotting import background
+
+    pool = background.active()
+    if pool is None:
+        save_now(fig, path, dpi)
+    else:
+        pool.submit(fig, path, dpi)
+
+
+def save_now(fig: Figure, path: str | os.PathLike[str], dpi: int = 120) -> None:
+    """Draw ``fig`` and write it to ``path`` atomically, in this process.
+
     matplotlib warns once per character its font lacks; those warnings become a single
     :class:`PlotFontWarning` naming the file, and every other warning passes through.
     """

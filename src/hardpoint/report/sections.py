@@ -21,7 +21,7 @@ from hardpoint.kinematics.responses import baseline_kpi_deg
 from hardpoint.kinematics.sweep import sweep
 from hardpoint.names import POINTS, RESPONSE_DESCRIPTIONS, dv_number
 from hardpoint.optim.constraints import parse_expression
-from hardpoint.plotting import save
+from hardpoint.plotting import background, save
 from hardpoint.plotting.bands import constraint_bands
 from hardpoint.report import html as report
 from hardpoint.report import interactive
@@ -436,7 +436,7 @@ def optimisation(results: StudyResults, png_dir: Path) -> report.Section:
         blocks.append(report.Details("Coordinates of every Pareto design, mm", [
             report.table("", pareto[coord_cols], sortable=True, default_format="{:.3f}",
                          formats={"design": "{:d}"})]))
-        if (folder / "history.png").is_file():
+        if background.exists(folder / "history.png"):
             blocks.append(report.Image.from_file(
                 folder / "history.png", f"Convergence of the {opt.mode}-mode run: feasible "
                                         "designs, smallest violation and best objectives per "
@@ -512,7 +512,7 @@ def fit(fit_result: FitResult, opt: Optimisation, folder: Path) -> report.Sectio
     images = [report.Image.from_file(folder / f"pred_vs_actual_{r.response}.png",
                                      f"{r.response}: predicted against actual")
               for r in fit_result.responses
-              if (folder / f"pred_vs_actual_{r.response}.png").is_file()]
+              if background.exists(folder / f"pred_vs_actual_{r.response}.png")]
     if images:
         blocks.append(report.Gallery(images, "Predicted against actual (exact kinematics), "
                                              "training and held-out samples"))
@@ -678,7 +678,7 @@ def analyses(doc: AnalysesSummary, folder: Path) -> report.Section:
         blocks.append(report.Text("Every analysis ran for every design."))
     images = [report.Image.from_file(folder / name, caption)
               for name, caption in ANALYSIS_FIGURES.items()
-              if name in doc.files and (folder / name).is_file()]
+              if name in doc.files and background.exists(folder / name)]
     if images:
         blocks.append(report.Gallery(images, " · ".join(labels)))
     return report.Section("Standard analyses", blocks)

@@ -28,6 +28,7 @@ from hardpoint.io.corner_file import load_preset
 from hardpoint.io.study_file import StudySettings
 from hardpoint.kinematics.sweep import Sweep, sweep
 from hardpoint.palette import Series
+from hardpoint.plotting import background
 from hardpoint.report import html as report
 from hardpoint.report import sections
 from hardpoint.report.results import (
@@ -137,6 +138,7 @@ def write_report(settings: StudySettings, out: Path, *, stage_times: Sequence[tu
     results = load_results(settings, out)
     parts = build_sections(results, png_dir)
     parts.append(sections.appendix(results, stage_times))
+    background.wait()  # the PNGs the report embeds, if they are written in the background
     subtitle = [
         f"hardpoint {__version__} · corner {settings.corner_label} · NSGA-II seed "
         f"{settings.seed} · {settings.optimization_mode} mode",

@@ -1,0 +1,189 @@
+"""Render and write figures in background processes while the computation goes on.
+
+A study writes about fifty PNG files. Drawing them (text layout, rasterising, PNG encoding)
+costs more CPU time than the kinematics, and the computation leaves one of two cores idle
+for much of the run (pymoo's bookkeeping, the report's plotly figures). Inside
+``with FigurePool(workers):`` :func:`hardpoint.plotting.save` does not draw: it pickles the
+finished :class:`~matplotlib.figure.Figure` (a few ms) and a worker process unpickles and
+writes it, atomically, exactly as an inline save would (the same bytes). Leaving the block
+waits for every figure; :meth:`FigurePool.wait` does so earlier (a report waits before it
+embeds the PNGs). A worker's warnings are raised again in the calling process and its
+errors name the file. If a worker process dies, the figures it had not written are drawn
+in the calling process instead: no figure is lost. When the block ends with an error or
+an interruption, the figures queued so far are still written.
+
+The workers run at a lower scheduling priority (``nice``), so that the computation keeps
+the cores whenever it can use them and the drawing fills the idle time.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import pickle
+import signal
+import time
+import warnings
+from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import TracebackType
+
+from matplotlib.figure import Figure
+
+from hardpoint.errors import HardpointError
+
+_ACTIVE: list[FigurePool] = []
+
+
+def active() -> FigurePool | None:
+    """The innermost open pool, or None (figures are then drawn where they are saved)."""
+    return _ACTIVE[-1] if _ACTIVE else None
+
+
+def exists(path: str | os.PathLike[str]) -> bool:
+    """True if ``path`` is a file, or a figure an open pool is writing to it."""
+    pool = active()
+    return Path(path).is_file() or (pool is not None and pool.pending(path))
+
+
+def wait() -> None:
+    """Wait for every figure of the open pool (nothing to do without one)."""
+    pool = active()
+    if pool is not None:
+        pool.wait()
+
+
+def _init_worker(nice: int) -> None:
+    # Ctrl-C is for the caller, which decides; its figures so far are still written
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if nice and hasattr(os, "nice"):
+        try:
+            os.nice(nice)
+        except OSError:  # not allowed here: draw at the normal priority
+            pass
+
+
+def _draw(data: bytes, path: str, dpi: int) -> tuple[list[tuple[str, type[Warning]]], float]:
+    """Worker side: unpickle and save one figure; its warnings and CPU seconds."""
+    from hardpoint.plotting import save_now
+
+    t0 = time.process_time()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        save_now(pickle.loads(data), path, dpi)
+    return [(str(w.message), w.category) for w in caught], time.process_time() - t0
+
+
+@dataclass
+class _Job:
+    data: bytes
+    dpi: int
+    future: Future[tuple[list[tuple[str, type[Warning]]], float]] | None
+
+
+@dataclass
+class FigurePool:
+    """Worker processes that draw and write the figures saved inside the ``with`` block.
+
+    Parameters
+    ----------
+    workers : int
+        Worker processes (at least 1).
+    nice : int
+        Added to the workers' scheduling niceness (0: same priority as the caller).
+
+    Attributes
+    ----------
+    figures : int
+        Figures written so far through the pool.
+    worker_cpu_s : float
+        CPU seconds the workers spent drawing them, s.
+    """
+
+    workers: int = 2
+    nice: int = 10
+    figures: int = 0
+    worker_cpu_s: float = 0.0
+    _jobs: dict[Path, _Job] = field(default_factory=dict, repr=False)
+    _executor: ProcessPoolExecutor | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.workers, bool) or not isinstance(self.workers, int) \
+                or self.workers < 1:
+            raise HardpointError(f"figure workers = {self.workers!r}: must be a whole "
+                                 "number of at least 1")
+
+    def __enter__(self) -> FigurePool:
+        # spawn: a fresh interpreter, safe whatever threads (numba, dask) the caller runs
+        self._executor = ProcessPoolExecutor(
+            self.workers, mp_context=multiprocessing.get_context("spawn"),
+            initializer=_init_worker, initargs=(self.nice,))
+        _ACTIVE.append(self)
+        return self
+
+    def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        _ACTIVE.remove(self)
+        try:
+            if kind is None:
+                self.wait()
+            else:  # the figures of the work done so far are kept
+                try:
+                    self.wait()
+                except HardpointError:
+                    pass  # the error that ended the block is the one to report
+        finally:
+            if self._executor is not None:
+                self._executor.shutdown(wait=True, cancel_futures=kind is not None)
+                self._executor = None
+
+    def submit(self, fig: Figure, path: str | os.PathLike[str], dpi: int) -> None:
+        """Queue ``fig`` to be written to ``path`` (a later figure for the same path wins)."""
+        data = pickle.dumps(fig, pickle.HIGHEST_PROTOCOL)
+        key = Path(path).resolve()
+        previous = self._jobs.pop(key, None)
+        if previous is not None:  # keep the order of writes to one file
+            self._finish(key, previous)
+        future = None
+        if self._executor is not None:
+            try:
+                future = self._executor.submit(_draw, data, str(path), dpi)
+            except BrokenProcessPool:
+                future = None
+        self._jobs[key] = _Job(data, dpi, future)
+
+    def pending(self, path: str | os.PathLike[str]) -> bool:
+        """True while a figure for ``path`` is queued or being written."""
+        return Path(path).resolve() in self._jobs
+
+    def wait(self) -> None:
+        """Wait until every queued figure is written; raise a worker's error or warnings."""
+        while self._jobs:
+            key = next(iter(self._jobs))
+            self._finish(key, self._jobs.pop(key))
+
+    def _finish(self, key: Path, job: _Job) -> None:
+        try:
+            if job.future is None:
+                raise BrokenProcessPool("no worker")
+            caught, cpu_s = job.future.result()
+        except BrokenProcessPool:  # the worker died: draw it here, nothing is lost
+            t0 = time.process_time()
+            with warnings.catch_warnings(record=True) as recorded:
+                warnings.simplefilter("always")
+                from hardpoint.plotting import save_now
+
+                save_now(pickle.loads(job.data), key, job.dpi)
+            caught = [(str(w.message), w.category) for w in recorded]
+            cpu_s = time.process_time() - t0
+        except HardpointError:
+            raise
+        except Exception as exc:
+            raise HardpointError(f"{key}: the figure could not be written: "
+                                 f"{type(exc).__name__}: {exc}") from exc
+        self.figures += 1
+        self.worker_cpu_s += cpu_s
+        for message, category in caught:
+            warnings.warn(message, category, stacklevel=2)

@@ -1,0 +1,115 @@
+"""Figures written by background processes: the same files, warnings and errors as inline.
+
+Real worker processes (spawned interpreters) draw the figures; nothing is mocked.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+from pathlib import Path
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+
+from hardpoint.errors import HardpointError
+from hardpoint.io.corner_file import load_preset
+from hardpoint.kinematics.sweep import sweep
+from hardpoint.pipeline.options import SweepOptions, Travel, WearOptions
+from hardpoint.pipeline.sweep import run_sweep
+from hardpoint.pipeline.wear import run_wear
+from hardpoint.plotting import PlotFontWarning, background, save
+from hardpoint.plotting.sweep import alignment_figure
+
+
+def _line_figure(title: str = "camber through the stroke") -> Figure:
+    fig = Figure(figsize=(4.0, 3.0), layout="constrained")
+    ax = fig.subplots()
+    x = np.linspace(-120.0, 120.0, 241)
+    ax.plot(x, 1e-3 * x**2)
+    ax.set_title(title)
+    return fig
+
+
+def _pngs(folder: Path) -> dict[str, bytes]:
+    return {p.relative_to(folder).as_posix(): p.read_bytes()
+            for p in sorted(folder.rglob("*.png"))}
+
+
+def test_a_pool_writes_the_same_bytes_as_an_inline_save(tmp_path: Path) -> None:
+    corner = load_preset("lunar-rover")
+    fig = alignment_figure([sweep(corner, np.linspace(-120.0, 120.0, 61))], [corner.name])
+    save(fig, tmp_path / "inline.png")
+    with background.FigurePool(1) as pool:
+        save(fig, tmp_path / "pooled.png")
+        assert background.active() is pool
+        assert background.exists(tmp_path / "pooled.png")
+    assert background.active() is None
+    assert pool.figures == 1 and pool.worker_cpu_s > 0.0
+    assert (tmp_path / "pooled.png").read_bytes() == (tmp_path / "inline.png").read_bytes()
+
+
+def test_pipeline_stages_write_identical_figures_with_and_without_a_pool(
+        tmp_path: Path) -> None:
+    corner = load_preset("lunar-rover")
+    travel = Travel(-120.0, 120.0, 41)
+
+    def stages(out: Path) -> None:
+        run_sweep(corner, SweepOptions(travel=travel), out / "sweep")
+        run_wear(corner, WearOptions(travel=travel), out / "wear")
+
+    stages(tmp_path / "inline")
+    with background.FigurePool(2):
+        stages(tmp_path / "pooled")
+    inline, pooled = _pngs(tmp_path / "inline"), _pngs(tmp_path / "pooled")
+    assert len(inline) >= 3
+    assert pooled == inline
+
+
+def test_a_later_figure_for_the_same_file_wins(tmp_path: Path) -> None:
+    save(_line_figure("second"), tmp_path / "expected.png")
+    with background.FigurePool(2):
+        save(_line_figure("first"), tmp_path / "f.png")
+        save(_line_figure("second"), tmp_path / "f.png")
+    assert (tmp_path / "f.png").read_bytes() == (tmp_path / "expected.png").read_bytes()
+
+
+def test_a_workers_font_warning_reaches_the_caller(tmp_path: Path) -> None:
+    title = "corner \u6f22\u5b57"  # not in the plotting font
+    with pytest.warns(PlotFontWarning, match="inline.png"):
+        save(_line_figure(title), tmp_path / "inline.png")
+    with pytest.warns(PlotFontWarning, match="pooled.png"):
+        with background.FigurePool(1):
+            save(_line_figure(title), tmp_path / "pooled.png")
+    assert (tmp_path / "pooled.png").read_bytes() == (tmp_path / "inline.png").read_bytes()
+
+
+def test_a_figure_that_cannot_be_written_names_its_file(tmp_path: Path) -> None:
+    blocker = tmp_path / "not-a-folder"
+    blocker.write_text("a file where a folder should be")
+    with pytest.raises(HardpointError, match="not-a-folder"):
+        with background.FigurePool(1):
+            save(_line_figure(), blocker / "f.png")
+
+
+def test_figures_of_a_killed_worker_are_drawn_by_the_caller(tmp_path: Path) -> None:
+    save(_line_figure(), tmp_path / "expected.png")
+    with background.FigurePool(1) as pool:
+        save(_line_figure(), tmp_path / "first.png")
+        pool.wait()  # the worker is up
+        executor = pool._executor
+        assert executor is not None
+        for pid in list(executor._processes):  # the real worker process
+            os.kill(pid, signal.SIGKILL)
+        for k in range(3):
+            save(_line_figure(), tmp_path / f"after_{k}.png")
+    expected = (tmp_path / "expected.png").read_bytes()
+    for name in ("first.png", "after_0.png", "after_1.png", "after_2.png"):
+        assert (tmp_path / name).read_bytes() == expected
+    assert pool.figures == 4
+
+
+def test_a_pool_needs_at_least_one_worker() -> None:
+    with pytest.raises(HardpointError, match="figure workers = 0"):
+        background.FigurePool(0)
