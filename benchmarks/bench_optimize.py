@@ -8,7 +8,9 @@ variables (two-level main effects of the 24 coordinates, share > 5 % for camber 
 timed separately), then NSGA-II in exact mode (every individual through the batch
 kinematics at ``--travel`` points over +/-120 mm, the whole population in one call per
 generation), the exact re-simulation of the Pareto set and the compromise decision
-(weights 1, 1.5). The numba compilation (or cache load) runs before the timing.
+(weights 1, 1.5). The numba compilation (or cache load) and the import of scipy's
+optimiser and sampler (the feasibility stage's; about 1 s, once per process) run before
+the timing.
 
 The run is broken down into the time spent in the exact model (one fused-kernel call per
 generation for the whole population) and everything else (pymoo's NSGA-II and the
@@ -91,6 +93,12 @@ def main() -> None:
     model = TimedModel(ExactModel(corner, travel))
     model(corner.points[None])  # the fused kernel too
     model.seconds = model.calls = model.designs = 0
+    # scipy's optimiser and sampler of the feasibility stage: a one-off import (about 1 s
+    # for scipy.stats), paid once per process (a study has imported it before this stage)
+    t0 = time.perf_counter()
+    import scipy.optimize
+    import scipy.stats.qmc  # noqa: F401
+    import_s = time.perf_counter() - t0
 
     t0 = time.perf_counter()
     if args.variables == "selected":
@@ -118,7 +126,8 @@ def main() -> None:
     print(f"NSGA-II exact: pop {args.pop}, {result.n_gen} generations, {result.n_eval} "
           f"evaluations x {args.travel} travel points in {seconds:.2f} s "
           f"({result.n_eval / seconds:.0f} designs/s; cpu {cpu_s:.2f} s over all threads); "
-          f"selection {selection_s:.2f} s")
+          f"selection {selection_s:.2f} s; scipy.optimize/stats imported before the timing "
+          f"in {import_s:.2f} s")
     print(f"  exact model: {model.calls} calls, {model.designs} designs in {model.seconds:.2f} s "
           f"({model.designs / model.seconds:.0f} designs/s); everything else (pymoo, glue) "
           f"{seconds - model.seconds:.2f} s = {1e3 * (seconds - model.seconds) / args.gen:.1f} "

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import os
 import signal
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -16,10 +17,18 @@ from matplotlib.figure import Figure
 from hardpoint.errors import HardpointError
 from hardpoint.io.corner_file import load_preset
 from hardpoint.kinematics.sweep import sweep
-from hardpoint.pipeline.options import SweepOptions, Travel, WearOptions
+from hardpoint.pipeline.fit import run_fit
+from hardpoint.pipeline.options import (
+    FitOptions,
+    SensitivityOptions,
+    SweepOptions,
+    Travel,
+    WearOptions,
+)
+from hardpoint.pipeline.sensitivity import run_sensitivity
 from hardpoint.pipeline.sweep import run_sweep
 from hardpoint.pipeline.wear import run_wear
-from hardpoint.plotting import PlotFontWarning, background, save
+from hardpoint.plotting import PlotFontWarning, background, draw_and_save, save
 from hardpoint.plotting.sweep import alignment_figure
 
 
@@ -50,21 +59,44 @@ def test_a_pool_writes_the_same_bytes_as_an_inline_save(tmp_path: Path) -> None:
     assert (tmp_path / "pooled.png").read_bytes() == (tmp_path / "inline.png").read_bytes()
 
 
+TRAVEL = Travel(-120.0, 120.0, 41)
+
+
+def _same_figures_with_and_without_a_pool(stages: Callable[[Path], None], out: Path,
+                                          expected: set[str]) -> None:
+    stages(out / "inline")
+    with background.FigurePool(2):
+        stages(out / "pooled")
+    inline, pooled = _pngs(out / "inline"), _pngs(out / "pooled")
+    assert expected <= set(inline)
+    assert pooled == inline
+
+
 def test_pipeline_stages_write_identical_figures_with_and_without_a_pool(
         tmp_path: Path) -> None:
     corner = load_preset("lunar-rover")
-    travel = Travel(-120.0, 120.0, 41)
 
     def stages(out: Path) -> None:
-        run_sweep(corner, SweepOptions(travel=travel), out / "sweep")
-        run_wear(corner, WearOptions(travel=travel), out / "wear")
+        run_sweep(corner, SweepOptions(travel=TRAVEL), out / "sweep")
+        run_wear(corner, WearOptions(travel=TRAVEL), out / "wear")
+        # the worker gets the drawing function and its data, not a Figure
+        run_sensitivity(corner, SensitivityOptions(travel=TRAVEL), out / "sensitivity")
 
-    stages(tmp_path / "inline")
-    with background.FigurePool(2):
-        stages(tmp_path / "pooled")
-    inline, pooled = _pngs(tmp_path / "inline"), _pngs(tmp_path / "pooled")
-    assert len(inline) >= 3
-    assert pooled == inline
+    _same_figures_with_and_without_a_pool(
+        stages, tmp_path, {"sweep/sweep.png", "wear/wear_stroke.png", "sensitivity/share_f1.png"})
+
+
+@pytest.mark.slow
+def test_the_fit_stage_writes_identical_figures_with_and_without_a_pool(
+        tmp_path: Path) -> None:
+    corner = load_preset("lunar-rover")
+
+    def stages(out: Path) -> None:
+        run_sensitivity(corner, SensitivityOptions(travel=TRAVEL), out / "sensitivity")
+        run_fit(corner, FitOptions(selection_file=out / "sensitivity" / "selection.json",
+                                   travel=TRAVEL), out / "fit")
+
+    _same_figures_with_and_without_a_pool(stages, tmp_path, {"fit/pred_vs_actual_Cx.png"})
 
 
 def test_a_later_figure_for_the_same_file_wins(tmp_path: Path) -> None:
@@ -108,6 +140,12 @@ def test_figures_of_a_killed_worker_are_drawn_by_the_caller(tmp_path: Path) -> N
     for name in ("first.png", "after_0.png", "after_1.png", "after_2.png"):
         assert (tmp_path / name).read_bytes() == expected
     assert pool.figures == 4
+
+
+def test_a_drawing_function_that_returns_no_figure_is_an_error(tmp_path: Path) -> None:
+    with pytest.raises(HardpointError, match="returned str, not a matplotlib Figure"):
+        with background.FigurePool(1):
+            draw_and_save(tmp_path / "f.png", str, "not a figure")
 
 
 def test_a_pool_needs_at_least_one_worker() -> None:

@@ -53,7 +53,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
-from scipy import signal
 
 from hardpoint.errors import InputError
 from hardpoint.values import by_value
@@ -650,6 +649,8 @@ def psd(
     _positive("segment_m", segment_m)
     if z.ndim != 1 or z.size < 16:
         raise InputError(SOURCE, "height_m", f"shape {z.shape}", "need a 1-D profile of >= 16")
+    from scipy import signal  # imported here: scipy.signal takes about 0.8 s to import
+
     nperseg = min(round(segment_m / spacing_m), z.size)
     # scipy-stubs lists no plain "hann" window name, which scipy accepts
     n, g = signal.welch(z, fs=1.0 / spacing_m, window="hann",  # type: ignore[call-overload]

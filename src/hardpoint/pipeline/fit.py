@@ -21,7 +21,7 @@ from hardpoint.pipeline.sensitivity import (
     quiet,
     selection_space,
 )
-from hardpoint.plotting import save
+from hardpoint.plotting import draw_and_save
 from hardpoint.plotting.surrogate import predicted_vs_actual
 
 
@@ -106,7 +106,7 @@ def run_fit(corner: Corner, options: FitOptions, out: str | Path, *, log: Log = 
     plots = []
     for response in surfaces.responses:
         plots.append(folder / f"pred_vs_actual_{response}.png")
-        save(predicted_vs_actual(fit, response), plots[-1])
+        draw_and_save(plots[-1], predicted_vs_actual, fit, response)
     files = (folder / "coefficients.csv", folder / "fit_statistics.json",
              folder / "surfaces.json", *plots)
     return FitRun(space, fit, report, tuple(poor), failures, files)

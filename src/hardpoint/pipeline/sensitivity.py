@@ -17,7 +17,7 @@ from hardpoint.doe.sensitivity import (
 )
 from hardpoint.io.files import atomic_path
 from hardpoint.pipeline.options import SCREEN_BY, SensitivityOptions, SpaceOptions, Travel
-from hardpoint.plotting import save
+from hardpoint.plotting import draw_and_save
 from hardpoint.plotting.sensitivity import share_bar_chart
 
 Log = Callable[[str], None]
@@ -119,8 +119,8 @@ def run_sensitivity(corner: Corner, options: SensitivityOptions, out: str | Path
     charts = []
     for response in result.responses:
         charts.append(folder / f"share_{response}.png")
-        save(share_bar_chart(result, response, threshold_pct=options.threshold_pct,
-                             selected=selection.variables), charts[-1])
+        draw_and_save(charts[-1], share_bar_chart, result, response,
+                      threshold_pct=options.threshold_pct, selected=selection.variables)
     files = (folder / "sensitivity.csv", folder / "indices.csv", folder / "selection.json",
              *charts)
     return SensitivityRun(space, result, selection,

@@ -5,7 +5,9 @@ from __future__ import annotations
 
 import os
 import warnings
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from matplotlib.figure import Figure
 
@@ -31,6 +33,23 @@ def save(fig: Figure, path: str | os.PathLike[str], dpi: int = 120) -> None:
         save_now(fig, path, dpi)
     else:
         pool.submit(fig, path, dpi)
+
+
+def draw_and_save(path: str | os.PathLike[str], draw: Callable[..., Figure], *args: Any,
+                  dpi: int = 120, **kwargs: Any) -> None:
+    """Save ``draw(*args, **kwargs)`` to ``path``, as :func:`save` does.
+
+    Inside a :class:`~hardpoint.plotting.background.FigurePool` the worker process builds
+    the figure too (``draw`` must be a module-level function, the arguments picklable), so
+    that the caller does not spend the time laying out its artists.
+    """
+    from hardpoint.plotting import background
+
+    pool = background.active()
+    if pool is None:
+        save_now(draw(*args, **kwargs), path, dpi)
+    else:
+        pool.submit((draw, args, kwargs), path, dpi)
 
 
 def save_now(fig: Figure, path: str | os.PathLike[str], dpi: int = 120) -> None:

@@ -24,11 +24,13 @@ import pickle
 import signal
 import time
 import warnings
+from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import TracebackType
+from typing import Any
 
 from matplotlib.figure import Figure
 
@@ -65,14 +67,28 @@ def _init_worker(nice: int) -> None:
             pass
 
 
-def _draw(data: bytes, path: str, dpi: int) -> tuple[list[tuple[str, type[Warning]]], float]:
-    """Worker side: unpickle and save one figure; its warnings and CPU seconds."""
+def _figure(data: bytes) -> Figure:
+    """A pickled Figure, or a pickled ``(draw, args, kwargs)`` drawn now."""
+    job = pickle.loads(data)
+    if isinstance(job, Figure):
+        return job
+    draw, args, kwargs = job
+    fig = draw(*args, **kwargs)
+    if not isinstance(fig, Figure):
+        raise TypeError(f"{getattr(draw, '__name__', draw)} returned {type(fig).__name__}, "
+                        "not a matplotlib Figure")
+    return fig
+
+
+def _save(data: bytes, path: str | os.PathLike[str], dpi: int
+          ) -> tuple[list[tuple[str, type[Warning]]], float]:
+    """Draw and save one figure; its warnings and CPU seconds (worker or caller side)."""
     from hardpoint.plotting import save_now
 
     t0 = time.process_time()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        save_now(pickle.loads(data), path, dpi)
+        save_now(_figure(data), path, dpi)
     return [(str(w.message), w.category) for w in caught], time.process_time() - t0
 
 
@@ -139,8 +155,14 @@ class FigurePool:
                 self._executor.shutdown(wait=True, cancel_futures=kind is not None)
                 self._executor = None
 
-    def submit(self, fig: Figure, path: str | os.PathLike[str], dpi: int) -> None:
-        """Queue ``fig`` to be written to ``path`` (a later figure for the same path wins)."""
+    def submit(self, fig: Figure | tuple[Callable[..., Figure], tuple[Any, ...],
+                                         dict[str, Any]],
+               path: str | os.PathLike[str], dpi: int) -> None:
+        """Queue ``fig`` to be written to ``path`` (a later figure for the same path wins).
+
+        ``fig`` is a Figure, or ``(draw, args, kwargs)``: the worker then also builds it,
+        ``draw(*args, **kwargs)`` (a module-level function and picklable arguments).
+        """
         data = pickle.dumps(fig, pickle.HIGHEST_PROTOCOL)
         key = Path(path).resolve()
         previous = self._jobs.pop(key, None)
@@ -149,7 +171,7 @@ class FigurePool:
         future = None
         if self._executor is not None:
             try:
-                future = self._executor.submit(_draw, data, str(path), dpi)
+                future = self._executor.submit(_save, data, str(path), dpi)
             except BrokenProcessPool:
                 future = None
         self._jobs[key] = _Job(data, dpi, future)
@@ -170,14 +192,7 @@ class FigurePool:
                 raise BrokenProcessPool("no worker")
             caught, cpu_s = job.future.result()
         except BrokenProcessPool:  # the worker died: draw it here, nothing is lost
-            t0 = time.process_time()
-            with warnings.catch_warnings(record=True) as recorded:
-                warnings.simplefilter("always")
-                from hardpoint.plotting import save_now
-
-                save_now(pickle.loads(job.data), key, job.dpi)
-            caught = [(str(w.message), w.category) for w in recorded]
-            cpu_s = time.process_time() - t0
+            caught, cpu_s = _save(job.data, key, job.dpi)
         except HardpointError:
             raise
         except Exception as exc:
