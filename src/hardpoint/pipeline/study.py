@@ -30,7 +30,6 @@ from pathlib import Path
 from typing import Any
 
 from hardpoint.analyses.maps import SteerGuards
-from hardpoint.defaults import FIGURE_WORKERS
 from hardpoint.errors import HardpointError
 from hardpoint.io.corner_file import load as load_corner
 from hardpoint.io.study_file import StudySettings
@@ -199,7 +198,7 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
               log: Log = quiet,
               on_stage: Callable[[int, int, Stage], None] | None = None,
               on_done: Callable[[int, int, Stage, Any, float], None] | None = None,
-              figure_workers: int = FIGURE_WORKERS) -> StudyRun:
+              figure_workers: int = 0) -> StudyRun:
     """Run every stage of the study into ``out`` and write ``out/report.html``.
 
     Parameters
@@ -216,8 +215,11 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
         ``(k, n, stage, outcome, seconds)`` (``n`` counts the report as the last stage).
     figure_workers : int
         Processes that draw and write the PNG figures while the stages compute
-        (:class:`~hardpoint.plotting.background.FigurePool`; the same files); 0 draws each
-        figure where it is saved. The report stage waits for the last of them.
+        (:class:`~hardpoint.plotting.background.FigurePool`; the same files); 0 (the
+        default here) draws each figure where it is saved. ``hardpoint study`` uses
+        :data:`hardpoint.defaults.FIGURE_WORKERS`. The workers are started with the
+        ``spawn`` method, so a script that asks for them must guard its top-level code
+        with ``if __name__ == "__main__":``. The report stage waits for the last figure.
 
     Raises
     ------

@@ -21,7 +21,7 @@ from hardpoint.kinematics.responses import baseline_kpi_deg
 from hardpoint.kinematics.sweep import sweep
 from hardpoint.names import POINTS, RESPONSE_DESCRIPTIONS, dv_number
 from hardpoint.optim.constraints import parse_expression
-from hardpoint.plotting import background, save
+from hardpoint.plotting import background, draw_and_save
 from hardpoint.plotting.bands import constraint_bands
 from hardpoint.report import html as report
 from hardpoint.report import interactive
@@ -175,8 +175,8 @@ def curves(results: StudyResults, png_dir: Path) -> report.Section:
                                              min(operating[1], float(travel[-1])))
     fig = interactive.travel_curves(sweeps, series, bands=bands, operating_range_mm=shaded,
                                     title="Every curve through the stroke")
-    save(travel_figure(sweeps, series, bands=bands, operating_range_mm=shaded),
-         png_dir / "travel_curves.png")
+    draw_and_save(png_dir / "travel_curves.png", travel_figure, sweeps, series, bands=bands,
+                  operating_range_mm=shaded)
     blocks: list[Any] = [
         report.Text("Green bars: the constraint bands at the travel where each constraint is "
                     "measured (Cs/Ts at maximum jounce, Cx/Tx at maximum rebound, Sm as "
@@ -204,8 +204,8 @@ def curves(results: StudyResults, png_dir: Path) -> report.Section:
         title = f"Wear work against {angle}, over the range every design sweeps ({mode} mode)"
         blocks.append(report.Figure(interactive.wear_curves(
             curves_, ranges, title=title, x_title=f"{angle}, deg")))
-        save(wear_range_figure(curves_, ranges, title=title, x_title=f"{angle}, deg"),
-             png_dir / f"wear_{angle}.png")
+        draw_and_save(png_dir / f"wear_{angle}.png", wear_range_figure, curves_, ranges,
+                      title=title, x_title=f"{angle}, deg")
     blocks.append(report.Text("Brush model assumptions: " + "; ".join(tyre.assumptions)))
     return report.Section("Curves through the stroke", blocks)
 
@@ -369,7 +369,8 @@ def geometry(results: StudyResults, png_dir: Path, step_mm: float) -> report.Sec
             designs.append((d.series, poses))
     start = int(np.argmin(np.abs(samples)))
     fig = interactive.corner_3d(designs, start_index=start)
-    save(corner_figure([(s, poses[start]) for s, poses in designs]), png_dir / "geometry.png")
+    draw_and_save(png_dir / "geometry.png", corner_figure,
+                  [(s, poses[start]) for s, poses in designs])
     return report.Section("3-D geometry", [
         report.Text("Members coloured by kind; the baseline solid, the other designs "
                     "translucent. Buttons: camera presets. Slider: wheel travel (solved "
@@ -421,9 +422,9 @@ def optimisation(results: StudyResults, png_dir: Path) -> report.Section:
         blocks.append(report.Figure(interactive.pareto_chart(
             f1, f2, feasible, chosen, (o1.before, o2.before), x_title=x_title,
             y_title=y_title, hover=hover)))
-        save(pareto_points_figure(f1, f2, feasible, chosen, (o1.before, o2.before),
-                                  x_title=x_title, y_title=y_title),
-             png_dir / f"pareto_{stage}.png")
+        draw_and_save(png_dir / f"pareto_{stage}.png", pareto_points_figure, f1, f2,
+                      feasible, chosen, (o1.before, o2.before), x_title=x_title,
+                      y_title=y_title)
         summary_cols = pd.concat([pareto[["design", f1c, f2c, "violation", "feasible",
                                           "chosen"]], margins], axis=1)
         fmt = {c: "{:+.4f}" for c in margins.columns}
@@ -462,8 +463,8 @@ def sensitivity(sens: SensitivityResult, png_dir: Path) -> report.Section:
     title = f"Share of the total effect, % ({sens.method})"
     fig = interactive.heatmap(z, names, responses, title=title, selected_rows=selected,
                               threshold=sens.threshold_pct)
-    save(share_heatmap(z, names, responses, title=title, selected_rows=selected,
-                       threshold=sens.threshold_pct), png_dir / "sensitivity.png")
+    draw_and_save(png_dir / "sensitivity.png", share_heatmap, z, names, responses,
+                  title=title, selected_rows=selected, threshold=sens.threshold_pct)
     df = pd.DataFrame({"variable": table["name"], "DV": table["dv"].astype(int),
                        **{r: table[c] for r, c in zip(responses, cols, strict=True)},
                        "selected": ["yes" if s else "" for s in selected]})
