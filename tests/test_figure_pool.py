@@ -151,3 +151,14 @@ def test_a_drawing_function_that_returns_no_figure_is_an_error(tmp_path: Path) -
 def test_a_pool_needs_at_least_one_worker() -> None:
     with pytest.raises(HardpointError, match="figure workers = 0"):
         background.FigurePool(0)
+
+
+def test_the_study_command_refuses_a_negative_number_of_figure_workers(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from hardpoint.cli import main
+
+    assert main(["study", "--preset", "lunar-rover", "--out", str(tmp_path / "o"),
+                 "--figure-workers", "-1"]) == 2
+    err = capsys.readouterr().err
+    assert "--figure-workers" in err and "-1" in err and "must be 0 or more" in err
+    assert not (tmp_path / "o" / "sweep").exists()
