@@ -5,7 +5,9 @@ from __future__ import annotations
 
 import os
 import warnings
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from matplotlib.figure import Figure
 
@@ -19,6 +21,39 @@ class PlotFontWarning(UserWarning):
 
 def save(fig: Figure, path: str | os.PathLike[str], dpi: int = 120) -> None:
     """Save ``fig`` to ``path`` atomically (format from the suffix).
+
+    Inside a :class:`hardpoint.plotting.background.FigurePool` the figure is handed to a
+    worker process that writes the same file (the same bytes) while the caller goes on;
+    otherwise it is written here, now (:func:`save_now`).
+    """
+    from hardpoint.plotting import background
+
+    pool = background.active()
+    if pool is None:
+        save_now(fig, path, dpi)
+    else:
+        pool.submit(fig, path, dpi)
+
+
+def draw_and_save(path: str | os.PathLike[str], draw: Callable[..., Figure], *args: Any,
+                  dpi: int = 120, **kwargs: Any) -> None:
+    """Save ``draw(*args, **kwargs)`` to ``path``, as :func:`save` does.
+
+    Inside a :class:`~hardpoint.plotting.background.FigurePool` the worker process builds
+    the figure too (``draw`` must be a module-level function, the arguments picklable), so
+    that the caller does not spend the time laying out its artists.
+    """
+    from hardpoint.plotting import background
+
+    pool = background.active()
+    if pool is None:
+        save_now(draw(*args, **kwargs), path, dpi)
+    else:
+        pool.submit((draw, args, kwargs), path, dpi)
+
+
+def save_now(fig: Figure, path: str | os.PathLike[str], dpi: int = 120) -> None:
+    """Draw ``fig`` and write it to ``path`` atomically, in this process.
 
     matplotlib warns once per character its font lacks; those warnings become a single
     :class:`PlotFontWarning` naming the file, and every other warning passes through.
