@@ -310,10 +310,18 @@ def run_chunked(function: Callable[[npt.NDArray[Any]], R], items: npt.NDArray[An
     return [*probes, *rest], ChunkPlan(bounds, cost)
 
 
+def in_batches(function: Callable[[npt.NDArray[Any]], dict[str, npt.NDArray[Any]]],
+               items: npt.NDArray[Any], size: int) -> dict[str, npt.NDArray[Any]]:
+    """``function`` over consecutive batches of at most ``size`` items (axis 0), here, with
+    the per-batch dicts of arrays joined (:func:`concatenate`): bounds the memory of one
+    call inside a chunk."""
+    return concatenate([function(items[i:i + size]) for i in range(0, items.shape[0], size)])
+
+
 def concatenate(parts: Sequence[dict[str, npt.NDArray[Any]]]) -> dict[str, npt.NDArray[Any]]:
     """Join per-chunk dicts of arrays along axis 0 (same keys in every part)."""
     return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
 
 
 __all__ = ["ChunkPlan", "DaskExecutor", "Executor", "ExecutorError", "InProcessExecutor",
-           "concatenate", "make_executor", "plan_chunks", "run_chunked"]
+           "concatenate", "in_batches", "make_executor", "plan_chunks", "run_chunked"]

@@ -44,7 +44,14 @@ from hardpoint.defaults import (
     TOLERANCE_SAMPLES,
 )
 from hardpoint.errors import InputError
-from hardpoint.executor import ChunkPlan, Executor, InProcessExecutor, concatenate, run_chunked
+from hardpoint.executor import (
+    ChunkPlan,
+    Executor,
+    InProcessExecutor,
+    concatenate,
+    in_batches,
+    run_chunked,
+)
 from hardpoint.names import RESPONSES, variable_index
 from hardpoint.values import by_value
 
@@ -149,6 +156,60 @@ def apply_offsets(corner: Corner, tolerances: Tolerances, offsets: FloatArray) -
     return pts
 
 
+def evaluate_built(corner: Corner, points: FloatArray, travel_mm: FloatArray | None = None,
+                   *, curves: bool = False) -> dict[str, npt.NDArray[Any]]:
+    """Every response of built corners (m, 11, 3) mm, solved exactly, in sub-batches of
+    :data:`SUB_BATCH` (each design on its own: the numbers do not depend on the batch).
+
+    Returns
+    -------
+    dict of str to ndarray
+        Every response of :data:`~hardpoint.names.RESPONSES` (m,), NaN where the corner
+        cannot assemble; ``ok`` (m,): assembles through the stroke and every response is
+        finite; ``failure`` (m,) object: None or the reason; with ``curves`` also
+        ``camber_deg`` and ``toe_deg`` (m, n_travel).
+    """
+    return in_batches(_BuiltCorners(corner, travel_mm, curves), points, SUB_BATCH)
+
+
+@dataclass(frozen=True, eq=False)
+class _BuiltCorners:
+    corner: Corner
+    travel_mm: FloatArray | None
+    curves: bool
+
+    def __call__(self, pts: FloatArray) -> dict[str, npt.NDArray[Any]]:
+        from hardpoint.kinematics.responses import evaluate_points
+
+        responses, sweep = evaluate_points(self.corner, pts, self.travel_mm, names=RESPONSES)
+        assembles = np.asarray(np.asarray(sweep.ok, dtype=bool).all(axis=-1), dtype=bool)
+        finite = np.asarray(np.all([np.isfinite(responses[r]) for r in RESPONSES], axis=0),
+                            dtype=bool)
+        failure = np.array([None if (a and f) else (sweep.failure[i] or "a response is not "
+                                                    "finite")
+                            for i, (a, f) in enumerate(zip(assembles, finite, strict=True))],
+                           dtype=np.object_)
+        out: dict[str, npt.NDArray[Any]] = {r: np.asarray(responses[r], dtype=np.float64)
+                                            for r in RESPONSES}
+        out.update(ok=assembles & finite, failure=failure)
+        if self.curves:
+            out.update(camber_deg=np.asarray(sweep.camber_deg),
+                       toe_deg=np.asarray(sweep.toe_deg))
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class PointsEvaluator:
+    """:func:`evaluate_built` of chunks of hardpoint arrays (m, 11, 3) mm (picklable, for
+    any executor)."""
+
+    corner: Corner
+    travel_mm: FloatArray | None = None
+
+    def __call__(self, points: FloatArray) -> dict[str, npt.NDArray[Any]]:
+        return evaluate_built(self.corner, points, self.travel_mm)
+
+
 @dataclass(frozen=True, eq=False)
 class SampleEvaluator:
     """Evaluates chunks of tolerance samples (picklable, for any executor).
@@ -164,29 +225,15 @@ class SampleEvaluator:
     band_samples: int = BAND_SAMPLES
 
     def __call__(self, chunk: FloatArray) -> dict[str, npt.NDArray[Any]]:
-        parts = [self._batch(chunk[i:i + SUB_BATCH]) for i in range(0, chunk.shape[0],
-                                                                     SUB_BATCH)]
-        return concatenate(parts)
+        return in_batches(self._batch, chunk, SUB_BATCH)
 
     def _batch(self, chunk: FloatArray) -> dict[str, npt.NDArray[Any]]:
-        from hardpoint.kinematics.responses import evaluate_points
-
         index, offsets = chunk[:, 0], chunk[:, 1:]
         pts = apply_offsets(self.corner, self.tolerances, offsets)
-        responses, sweep = evaluate_points(self.corner, pts, self.travel_mm, names=RESPONSES)
-        ok = np.asarray(np.asarray(sweep.ok, dtype=bool).all(axis=-1), dtype=bool)
-        finite = np.asarray(np.all([np.isfinite(responses[r]) for r in RESPONSES], axis=0),
-                            dtype=bool)
-        failure = np.array([None if (o and f) else (sweep.failure[i] or "a response is not "
-                                                    "finite")
-                            for i, (o, f) in enumerate(zip(ok, finite, strict=True))],
-                           dtype=np.object_)
+        out = _BuiltCorners(self.corner, self.travel_mm, curves=True)(pts)
         band = index < self.band_samples
-        out: dict[str, npt.NDArray[Any]] = {r: np.asarray(responses[r], dtype=np.float64)
-                                            for r in RESPONSES}
-        out.update(ok=ok & finite, failure=failure,
-                   camber_deg=np.asarray(sweep.camber_deg)[band],
-                   toe_deg=np.asarray(sweep.toe_deg)[band])
+        out["camber_deg"] = out["camber_deg"][band]
+        out["toe_deg"] = out["toe_deg"][band]
         return out
 
 
@@ -618,7 +665,7 @@ def run_tolerance(
 
 
 __all__ = ["BAND_SAMPLES", "DEFAULT_SAMPLES", "DEFAULT_TOLERANCE_MM", "METHODS", "PERCENTILES",
-           "SAMPLERS", "SUB_BATCH", "SampleEvaluator", "Statistics", "ToleranceResult", "Yield",
-           "apply_offsets", "evaluate_samples", "json_safe", "meets_constraints",
+           "PointsEvaluator", "SAMPLERS", "SUB_BATCH", "SampleEvaluator", "Statistics", "ToleranceResult", "Yield",
+           "apply_offsets", "evaluate_built", "evaluate_samples", "json_safe", "meets_constraints",
            "offsets_from_unit", "regression_contributions", "run_tolerance", "saltelli_unit",
            "sobol_contributions", "statistics", "unit_samples", "yield_of"]

@@ -38,7 +38,7 @@ from hardpoint import defaults
 from hardpoint.corner import Corner, Tolerances
 from hardpoint.doe.tolerance import (
     DEFAULT_TOLERANCE_MM,
-    SUB_BATCH,
+    PointsEvaluator,
     json_safe,
     offsets_from_unit,
     unit_samples,
@@ -121,29 +121,6 @@ class RobustSettings:
         """One line, e.g. ``"32 tolerance samples, q0.95 of each objective, yield >= 0.99"``."""
         text = f"{self.samples} common tolerance samples, {self.statistic} of each objective"
         return text + ("" if self.min_yield is None else f", yield >= {self.min_yield:g}")
-
-
-@dataclass(frozen=True, eq=False)
-class _PointsEvaluator:
-    """Responses of a chunk of hardpoint arrays (m, 11, 3) (picklable, for any executor)."""
-
-    corner: Corner
-    travel_mm: FloatArray | None
-
-    def __call__(self, points: FloatArray) -> dict[str, npt.NDArray[Any]]:
-        from hardpoint.kinematics.responses import evaluate_points
-
-        parts = []
-        for i in range(0, points.shape[0], SUB_BATCH):
-            responses, sweep = evaluate_points(self.corner, points[i:i + SUB_BATCH],
-                                               self.travel_mm, names=RESPONSES)
-            ok = np.asarray(np.asarray(sweep.ok, dtype=bool).all(axis=-1), dtype=bool)
-            part: dict[str, npt.NDArray[Any]] = {r: np.asarray(responses[r], dtype=np.float64)
-                                                 for r in RESPONSES}
-            part["ok"] = ok
-            part["failure"] = np.array(list(sweep.failure), dtype=np.object_)
-            parts.append(part)
-        return concatenate(parts)
 
 
 @by_value
@@ -245,7 +222,7 @@ class RobustModel:
         pts = np.asarray(points, dtype=np.float64)
         n, s = pts.shape[0], self.settings.samples
         built = np.concatenate([pts[:, None], pts[:, None] + self.offsets()[None]], axis=1)
-        parts, _ = run_chunked(_PointsEvaluator(self.corner, self.travel_mm),
+        parts, _ = run_chunked(PointsEvaluator(self.corner, self.travel_mm),
                                built.reshape(n * (s + 1), *pts.shape[1:]),
                                self.executor or InProcessExecutor())
         values = concatenate(parts)
