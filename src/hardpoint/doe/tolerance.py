@@ -665,7 +665,8 @@ def run_tolerance(
 
 
 __all__ = ["BAND_SAMPLES", "DEFAULT_SAMPLES", "DEFAULT_TOLERANCE_MM", "METHODS", "PERCENTILES",
-           "PointsEvaluator", "SAMPLERS", "SUB_BATCH", "SampleEvaluator", "Statistics", "ToleranceResult", "Yield",
-           "apply_offsets", "evaluate_built", "evaluate_samples", "json_safe", "meets_constraints",
-           "offsets_from_unit", "regression_contributions", "run_tolerance", "saltelli_unit",
-           "sobol_contributions", "statistics", "unit_samples", "yield_of"]
+           "SAMPLERS", "SUB_BATCH", "PointsEvaluator", "SampleEvaluator", "Statistics",
+           "ToleranceResult", "Yield", "apply_offsets", "evaluate_built", "evaluate_samples",
+           "json_safe", "meets_constraints", "offsets_from_unit", "regression_contributions",
+           "run_tolerance", "saltelli_unit", "sobol_contributions", "statistics",
+           "unit_samples", "yield_of"]
