@@ -120,6 +120,9 @@ ROBUST_QUANTILE = 0.95
 """The quantile of each objective a robust optimisation minimises."""
 ROBUST_MIN_YIELD = 0.99
 """The yield a robust optimisation requires."""
+ROBUST_CHECK_SAMPLES = 1000
+"""Fresh tolerance samples a study judges its baseline, nominal and robust optimum over
+(not those the robust search optimised over)."""
 
 MANUFACTURING_TOLERANCE_MM = 0.5
 """Tolerance of every coordinate when a corner file has no ``[tolerances]`` table: uniform

@@ -41,6 +41,7 @@ DESIGNS: dict[str, Series] = {
     "chosen": Series("chosen", "chosen (exact mode)", "#d1495b", "solid", 0.55),
     "surrogate": Series("surrogate", "chosen (surrogate mode)", "#2a9d8f", "dash", 0.55),
     "published": Series("published", "published optimised variant", "#8d6a9f", "dot", 0.55),
+    "robust": Series("robust", "robust optimum", "#e08e0b", "dashdot", 0.55),
 }
 """Designs in the order they are drawn. Baseline solid; the others translucent in 3-D."""
 

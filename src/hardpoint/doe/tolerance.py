@@ -205,9 +205,10 @@ class PointsEvaluator:
 
     corner: Corner
     travel_mm: FloatArray | None = None
+    curves: bool = False
 
     def __call__(self, points: FloatArray) -> dict[str, npt.NDArray[Any]]:
-        return evaluate_built(self.corner, points, self.travel_mm)
+        return evaluate_built(self.corner, points, self.travel_mm, curves=self.curves)
 
 
 @dataclass(frozen=True, eq=False)
@@ -536,7 +537,9 @@ def json_safe(value: Any) -> Any:
     return value
 
 
-def _band(curves: FloatArray, ok: BoolArray) -> FloatArray:
+def percentile_band(curves: FloatArray, ok: BoolArray) -> FloatArray:
+    """:data:`PERCENTILES` at each travel of the curves (k, n_travel) whose ``ok`` is true
+    (``ok`` may be longer than k), shape (len(PERCENTILES), n_travel); NaN if none is."""
     good = curves[ok[: curves.shape[0]]]
     if good.shape[0] == 0:
         return np.full((len(PERCENTILES), curves.shape[1]), np.nan)
@@ -653,8 +656,8 @@ def run_tolerance(
         travel_mm=np.asarray(nominal_sweep.travel_mm),
         nominal_camber_deg=np.asarray(nominal_sweep.camber_deg)[0],
         nominal_toe_deg=np.asarray(nominal_sweep.toe_deg)[0],
-        camber_band_deg=_band(values["camber_deg"], ok),
-        toe_band_deg=_band(values["toe_deg"], ok),
+        camber_band_deg=percentile_band(values["camber_deg"], ok),
+        toe_band_deg=percentile_band(values["toe_deg"], ok),
         band_samples=int(np.count_nonzero(ok[: values["camber_deg"].shape[0]])),
         contributions=contributions, constraints=tuple(c.describe() for c in constraint_list),
         constraint_limits=limits, method=method, sampler="saltelli" if method == "sobol"
@@ -667,6 +670,6 @@ def run_tolerance(
 __all__ = ["BAND_SAMPLES", "DEFAULT_SAMPLES", "DEFAULT_TOLERANCE_MM", "METHODS", "PERCENTILES",
            "SAMPLERS", "SUB_BATCH", "PointsEvaluator", "SampleEvaluator", "Statistics",
            "ToleranceResult", "Yield", "apply_offsets", "evaluate_built", "evaluate_samples",
-           "json_safe", "meets_constraints", "offsets_from_unit", "regression_contributions",
-           "run_tolerance", "saltelli_unit", "sobol_contributions", "statistics",
-           "unit_samples", "yield_of"]
+           "json_safe", "meets_constraints", "offsets_from_unit", "percentile_band",
+           "regression_contributions", "run_tolerance", "saltelli_unit", "sobol_contributions",
+           "statistics", "unit_samples", "yield_of"]

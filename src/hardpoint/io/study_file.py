@@ -23,6 +23,7 @@ from hardpoint.errors import DeprecatedSpellingWarning, InputError
 from hardpoint.io.checks import (
     MAX_GENERATIONS,
     MAX_POPULATION,
+    MAX_SAMPLES,
     check_count,
     check_input_file,
     check_travel_points,
@@ -86,9 +87,11 @@ restarts = 2                  # independent NSGA-II runs (seeds seed, seed + 1, 
 feasibility_starts = 8        # starts of the feasibility stage before NSGA-II (0: skip it)
 tolerance_deg = 1e-6          # an angle this far outside a bound still meets it, deg
 tolerance_mm = 1e-4           # a length this far outside a bound still meets it, mm
-# robust = { samples = 32, quantile = 0.95, min_yield = 0.99 }  # judge designs as built
-#   within the corner's [tolerances]: the quantile (or mean + k_sigma * std) of each
-#   objective over common tolerance samples, with the yield constraint
+# robust = { samples = 32, quantile = 0.95, min_yield = 0.99 }  # also search a robust
+#   optimum (optimize_robust/): designs judged as built within the corner's [tolerances],
+#   the quantile (or mean + k_sigma * std) of each objective over common tolerance samples,
+#   with the yield constraint; then the baseline, the nominal and the robust optimum are
+#   judged side by side over check_samples = 1000 fresh samples (robust/, the report)
 
 [constraints]                 # name = [lower, upper] on a response expression; "none" leaves
                               # a side open; name = false removes a default constraint
@@ -143,6 +146,10 @@ _SECTIONS: dict[str, tuple[str, ...]] = {
     "analyses": ("enabled",),
 }
 
+ROBUST_STAGE = "optimize_robust"
+"""Folder of a study's robust search (with ``[optimization] robust``); the comparison of
+its optimum with the nominal one is in ``robust/``."""
+
 DRIVE_TERRAIN_PRESETS = ("mare", "highland", "worst-case", *"ABCDEFGH")
 """Terrain presets a study's ``[drive]`` may name (those of ``hardpoint.drive.terrain``)."""
 
@@ -191,6 +198,8 @@ class RobustSetting:
     quantile: float | None = 0.95
     k_sigma: float | None = None
     min_yield: float | None = 0.99
+    check_samples: int = d.ROBUST_CHECK_SAMPLES
+    """Fresh samples the study judges its designs over side by side."""
 
     def as_kwargs(self) -> dict[str, Any]:
         """Keyword arguments of ``RobustSettings``."""
@@ -198,7 +207,7 @@ class RobustSetting:
                 "min_yield": self.min_yield}
 
 
-_ROBUST_KEYS = ("samples", "quantile", "k_sigma", "min_yield")
+_ROBUST_KEYS = ("samples", "quantile", "k_sigma", "min_yield", "check_samples")
 
 
 def _robust(r: _Reader) -> RobustSetting | None:
@@ -224,6 +233,9 @@ def _robust(r: _Reader) -> RobustSetting | None:
     samples = values.get("samples", 32)
     if not isinstance(samples, int) or samples < 2:
         raise r.fail(f"{key}.samples", samples, "must be a whole number >= 2")
+    check = check_count(r.source, f"{key}.check_samples",
+                        values.get("check_samples", d.ROBUST_CHECK_SAMPLES), MAX_SAMPLES,
+                        least=2, reason="the yield's interval is already narrow")
     if "quantile" in values and "k_sigma" in values:
         raise r.fail(f"{key}.k_sigma", values["k_sigma"], "give quantile or k_sigma, not both")
     quantile = None if "k_sigma" in values else float(values.get("quantile", 0.95))
@@ -235,7 +247,7 @@ def _robust(r: _Reader) -> RobustSetting | None:
     min_yield = float(values.get("min_yield", 0.99))
     if not 0.0 <= min_yield <= 1.0:
         raise r.fail(f"{key}.min_yield", min_yield, "must be in [0, 1] (0: no yield constraint)")
-    return RobustSetting(samples, quantile, k_sigma, min_yield or None)
+    return RobustSetting(samples, quantile, k_sigma, min_yield or None, check)
 
 
 @dataclass(frozen=True)

@@ -23,6 +23,8 @@ The nominal responses of each design are returned as its responses (for the tabl
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import hashlib
 import json
 import math
@@ -37,17 +39,25 @@ import numpy.typing as npt
 from hardpoint import defaults
 from hardpoint.corner import Corner, Tolerances
 from hardpoint.doe.tolerance import (
+    CONFIDENCE,
     DEFAULT_TOLERANCE_MM,
+    PERCENTILES,
     PointsEvaluator,
+    Statistics,
+    Yield,
     json_safe,
+    meets_constraints,
     offsets_from_unit,
+    percentile_band,
+    statistics,
     unit_samples,
     yield_of,
 )
 from hardpoint.errors import InputError
 from hardpoint.executor import Executor, InProcessExecutor, concatenate, run_chunked
+from hardpoint.io.documents import finite_or_none
 from hardpoint.io.files import write_text
-from hardpoint.names import RESPONSES, variable_index
+from hardpoint.names import POINTS, RESPONSES, variable_index
 from hardpoint.optim.constraints import ConstraintSet
 from hardpoint.optim.optimize import (
     OBJECTIVES,
@@ -55,6 +65,13 @@ from hardpoint.optim.optimize import (
     ModelOutput,
     OptimizationResult,
     objectives,
+)
+from hardpoint.optim.robust_report import (
+    BuiltDesign,
+    ConstraintLimit,
+    RobustComparison,
+    Spread,
+    YieldEstimate,
 )
 from hardpoint.values import by_value
 
@@ -144,6 +161,9 @@ class RobustAssessment:
     nominal_objectives : ndarray (n, n_obj)
     yields : ndarray (n,)
     g : ndarray (n, len(settings.g_names))
+    curves : dict of str to ndarray (n, S + 1, n_travel) or None
+        With ``assess(..., curves=True)``: ``camber_deg`` and ``toe_deg`` of each design as
+        drawn (index 0) and of its built corners (1 .. S).
     """
 
     nominal: ModelOutput
@@ -155,6 +175,7 @@ class RobustAssessment:
     nominal_objectives: FloatArray
     yields: FloatArray
     g: FloatArray
+    curves: dict[str, FloatArray] | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -197,7 +218,12 @@ class RobustModel:
         return self.settings.g_names
 
     def offsets(self) -> FloatArray:
-        """The common tolerance offsets (S, 11, 3), mm: the same on every call."""
+        """The common tolerance offsets (S, 11, 3), mm: the same on every call (drawn once
+        per model; a read-only array)."""
+        return self._offsets
+
+    @functools.cached_property
+    def _offsets(self) -> FloatArray:
         tol = self.tolerances_used
         coords = tol.coordinates
         if not coords:
@@ -208,6 +234,7 @@ class RobustModel:
         for k, name in enumerate(coords):
             r, c = variable_index(name)
             out[:, r, c] = flat[:, k]
+        out.setflags(write=False)
         return out
 
     def model_id(self) -> str:
@@ -217,12 +244,13 @@ class RobustModel:
                                 + tol.limit_mm.tobytes()).hexdigest()[:16]
         return f"robust:{self.settings!r}:{digest}"
 
-    def assess(self, points: npt.ArrayLike) -> RobustAssessment:
-        """Evaluate designs (n, 11, 3) mm at their nominal points and over the samples."""
+    def assess(self, points: npt.ArrayLike, *, curves: bool = False) -> RobustAssessment:
+        """Evaluate designs (n, 11, 3) mm at their nominal points and over the samples
+        (with ``curves``, keep the camber and toe curves of every one)."""
         pts = np.asarray(points, dtype=np.float64)
         n, s = pts.shape[0], self.settings.samples
         built = np.concatenate([pts[:, None], pts[:, None] + self.offsets()[None]], axis=1)
-        parts, _ = run_chunked(PointsEvaluator(self.corner, self.travel_mm),
+        parts, _ = run_chunked(PointsEvaluator(self.corner, self.travel_mm, curves),
                                built.reshape(n * (s + 1), *pts.shape[1:]),
                                self.executor or InProcessExecutor())
         values = concatenate(parts)
@@ -263,7 +291,9 @@ class RobustModel:
             nominal=nominal, samples=samples, sample_ok=sample_ok, passed=passed,
             violation=violation, objectives=F,
             nominal_objectives=objectives(nominal.responses, self.objective_expressions),
-            yields=passed.mean(axis=1), g=g)
+            yields=passed.mean(axis=1), g=g,
+            curves=None if not curves else {
+                m: values[m].reshape(n, s + 1, -1) for m in ("camber_deg", "toe_deg")})
 
     def __call__(self, points: FloatArray) -> ModelOutput:
         a = self.assess(points)
@@ -350,5 +380,108 @@ def write_robust_summary(model: RobustModel, result: OptimizationResult, out: Pa
     return path
 
 
+def describe_tolerances(tolerances: Tolerances) -> str:
+    """The tolerances in words, grouped, e.g. ``"uniform ±0.5 mm on every coordinate"``."""
+    groups: dict[str, list[str]] = {}
+    for c in tolerances.coordinates:
+        groups.setdefault(tolerances.describe(c), []).append(c)
+    total = 3 * len(POINTS)
+    parts = []
+    for text, coords in groups.items():
+        where = ("every coordinate" if len(coords) == total else
+                 f"{len(coords)} coordinates" if len(coords) > 4 else ", ".join(coords))
+        parts.append(f"{text} on {where}")
+    held = total - len(tolerances.coordinates)
+    if held:
+        parts.append(f"{held} coordinates held at nominal")
+    return "; ".join(parts)
+
+
+def _spread(s: Statistics) -> Spread:
+    return Spread(finite_or_none(s.mean), finite_or_none(s.std),
+                  {k: finite_or_none(v) for k, v in s.percentiles.items()}, s.n)
+
+
+def _estimate(y: Yield) -> YieldEstimate:
+    return YieldEstimate(y.value, y.low, y.high, y.passed, y.n)
+
+
+def _row(values: npt.ArrayLike) -> tuple[float | None, ...]:
+    return tuple(finite_or_none(v) for v in np.asarray(values, dtype=np.float64).ravel())
+
+
+def compare_as_built(model: RobustModel, designs: Mapping[str, npt.ArrayLike], *,
+                     check_samples: int, check_seed: int) -> RobustComparison:
+    """Judge designs as built, side by side (the :class:`RobustComparison` document).
+
+    Every design is evaluated at its drawn hardpoints, over ``model``'s own common samples
+    (what the robust search saw) and over ``check_samples`` fresh common samples drawn
+    with ``check_seed`` (the figures to trust: a design tuned to the search's samples is
+    not flattered by them). Over the check samples: the robust statistic of each objective,
+    the yield with its binomial interval, each constraint's share, the spread of every
+    objective and response, and the camber and toe percentile bands over the travel.
+
+    Parameters
+    ----------
+    model : RobustModel
+        The robust model of the search (constraints, objectives, statistic, tolerances,
+        executor).
+    designs : mapping of str to array_like (11, 3)
+        Hardpoints of each design, mm, by label (e.g. baseline, nominal and robust optimum).
+    check_samples : int
+        Fresh tolerance samples (>= 2).
+    check_seed : int
+        Their seed (use one other than the search's).
+    """
+    labels = list(designs)
+    pts = np.stack([np.asarray(designs[k], dtype=np.float64) for k in labels])
+    search = model.assess(pts)
+    check = dataclasses.replace(model, settings=dataclasses.replace(
+        model.settings, samples=check_samples, seed=check_seed))
+    a = check.assess(pts, curves=True)
+    assert a.curves is not None
+    n, s = a.sample_ok.shape
+    f = objectives({r: v.reshape(-1) for r, v in a.samples.items()},
+                   model.objective_expressions).reshape(n, s, -1)
+    rows = []
+    for i, label in enumerate(labels):
+        ok = a.sample_ok[i]
+        responses = {r: v[i] for r, v in a.samples.items()}
+        _, each = meets_constraints(responses, ok, model.constraints)
+        y = yield_of(a.passed[i], each)
+        bands = {m: tuple(_row(r) for r in percentile_band(c[i, 1:], ok))
+                 for m, c in a.curves.items()}
+        rows.append(BuiltDesign(
+            label=label, points_mm=tuple((float(p[0]), float(p[1]), float(p[2]))
+                                         for p in pts[i]),
+            nominal={r: finite_or_none(v[i]) for r, v in a.nominal.responses.items()},
+            nominal_objectives=_row(a.nominal_objectives[i]),
+            robust_objectives=_row(a.objectives[i]),
+            search_objectives=_row(search.objectives[i]),
+            yield_=_estimate(y), search_yield=_estimate(yield_of(search.passed[i], {})),
+            per_constraint=dict(y.per_constraint), assembled_share=float(ok.mean()),
+            objective_spread=tuple(_spread(statistics(f[i, :, k][ok]))
+                                   for k in range(f.shape[2])),
+            response_spread={r: _spread(statistics(v[ok])) for r, v in responses.items()},
+            camber_band_deg=bands["camber_deg"], toe_band_deg=bands["toe_deg"],
+            nominal_camber_deg=_row(a.curves["camber_deg"][i, 0]),
+            nominal_toe_deg=_row(a.curves["toe_deg"][i, 0])))
+    from hardpoint.kinematics.sweep import DEFAULT_TRAVEL_MM
+
+    travel = DEFAULT_TRAVEL_MM if model.travel_mm is None else model.travel_mm
+    st = model.settings
+    return RobustComparison(
+        samples=st.samples, quantile=st.quantile, k_sigma=st.k_sigma, min_yield=st.min_yield,
+        seed=st.seed, check_samples=check_samples, check_seed=check_seed,
+        statistic=st.statistic, objectives=tuple(model.objective_expressions),
+        constraints=tuple(ConstraintLimit(c.name, c.expression, c.lower, c.upper)
+                          for c in model.constraints),
+        tolerances=describe_tolerances(model.tolerances_used),
+        travel_mm=tuple(float(t) for t in travel), percentiles=PERCENTILES,
+        confidence=CONFIDENCE, executor=(model.executor or InProcessExecutor()).description,
+        designs=tuple(rows))
+
+
 __all__ = ["DEFAULT_MIN_YIELD", "DEFAULT_QUANTILE", "DEFAULT_ROBUST_SAMPLES", "RobustAssessment",
-           "RobustModel", "RobustSettings", "robust_optimize", "robust_summary_document"]
+           "RobustModel", "RobustSettings", "compare_as_built", "describe_tolerances",
+           "robust_optimize", "robust_summary_document"]

@@ -318,6 +318,46 @@ class DriveWearOptions:
 
 
 @dataclass(frozen=True)
+class RobustCompareOptions:
+    """A study's ``robust`` stage: the baseline, the nominal and the robust optimum judged
+    as built over the same fresh tolerance samples
+    (:func:`hardpoint.optim.robust.compare_as_built`).
+
+    Attributes
+    ----------
+    robust : RobustSettings
+        The robust search's settings (its samples are evaluated too).
+    constraints : ConstraintSet
+        Those of the yield.
+    objectives : tuple of str
+    travel : Travel
+    check_samples : int
+        The fresh samples.
+    check_seed : int or None
+        Their seed; default the search's seed + 1 (other samples than the search's).
+    """
+
+    robust: RobustSettings
+    constraints: ConstraintSet = DEFAULT_CONSTRAINTS
+    objectives: tuple[str, ...] = d.OBJECTIVES
+    travel: Travel = field(default_factory=Travel)
+    check_samples: int = d.ROBUST_CHECK_SAMPLES
+    check_seed: int | None = None
+
+    def __post_init__(self) -> None:
+        check_count("options", "check_samples", self.check_samples, MAX_SAMPLES,
+                    reason="the yield's interval is already narrow", least=2)
+        # the curves of three designs (baseline, nominal and robust optimum) are kept
+        check_sweep_memory(3 * self.check_samples, self.travel.points, "options",
+                           "check_samples")
+
+    @property
+    def seed(self) -> int:
+        """The check samples' seed."""
+        return self.robust.seed + 1 if self.check_seed is None else self.check_seed
+
+
+@dataclass(frozen=True)
 class AnalysesOptions:
     """A study's ``analyses`` stage: the standard analyses of the baseline and the chosen
     design; ``axle`` ("front" or "rear") is the corner's axle for the anti-geometry."""
@@ -326,4 +366,5 @@ class AnalysesOptions:
 
 
 __all__ = ["AnalysesOptions", "DriveOptions", "DriveWearOptions", "FitOptions", "OptimizeOptions",
-           "SensitivityOptions", "SpaceOptions", "SweepOptions", "Travel", "WearOptions"]
+           "RobustCompareOptions", "SensitivityOptions", "SpaceOptions", "SweepOptions",
+           "Travel", "WearOptions"]

@@ -9,7 +9,10 @@ single command (so every artefact of those commands is there):
 4. ``fit/``          second-order response surfaces on the selection (:func:`run_fit`)
 5. ``optimize/``     NSGA-II, exact mode, and/or ``optimize_surrogate/`` in surrogate mode
    on the fitted surfaces (:func:`run_optimize`); both pick the compromise and re-simulate
-   it exactly
+   it exactly. With ``[optimization] robust``, also ``optimize_robust/`` (the same search
+   with every design judged over common tolerance samples) and ``robust/``: the baseline,
+   the nominal and the robust optimum judged as built over the same fresh samples
+   (:func:`run_robust_comparison`, ``comparison.json``)
 6. ``compare/``      before/after wear work of the chosen design (:func:`run_compare`)
 7. ``drive/``        duty-weighted wear of the baseline and the chosen design over the same
    generated terrain, ``drive_wear.json`` (:func:`run_drive_wear`; the study file's
@@ -31,7 +34,7 @@ from typing import Any
 from hardpoint.analyses.maps import SteerGuards
 from hardpoint.errors import HardpointError
 from hardpoint.io.corner_file import load as load_corner
-from hardpoint.io.study_file import StudySettings
+from hardpoint.io.study_file import ROBUST_STAGE, StudySettings
 from hardpoint.optim.constraints import (
     DEFAULT_CONSTRAINTS,
     ConstraintSet,
@@ -41,6 +44,7 @@ from hardpoint.optim.constraints import (
 )
 from hardpoint.optim.optimize import CHECKPOINT_NAME
 from hardpoint.optim.robust import RobustSettings
+from hardpoint.optim.robust_report import BASELINE, NOMINAL_OPTIMUM, ROBUST_OPTIMUM
 from hardpoint.pipeline.analyses import run_analyses
 from hardpoint.pipeline.drive import run_drive_wear
 from hardpoint.pipeline.fit import run_fit
@@ -50,18 +54,20 @@ from hardpoint.pipeline.options import (
     DriveWearOptions,
     FitOptions,
     OptimizeOptions,
+    RobustCompareOptions,
     SensitivityOptions,
     SpaceOptions,
     SweepOptions,
     Travel,
     WearOptions,
 )
+from hardpoint.pipeline.robust import run_robust_comparison
 from hardpoint.pipeline.sensitivity import Log, quiet, run_sensitivity
 from hardpoint.pipeline.sweep import run_sweep
 from hardpoint.pipeline.wear import run_compare, run_wear
 
 StageOptions = (SweepOptions | WearOptions | SensitivityOptions | FitOptions | OptimizeOptions
-                | DriveWearOptions | AnalysesOptions)
+                | RobustCompareOptions | DriveWearOptions | AnalysesOptions)
 
 
 @dataclass(frozen=True)
@@ -133,10 +139,13 @@ def study_stages(settings: StudySettings, out: str | Path, *,
             travel=travel)),
     ]
     variables = ",".join(s.variables) if isinstance(s.variables, tuple) else s.variables
-    for mode, name in (("exact", "optimize"), ("surrogate", "optimize_surrogate")):
-        if s.optimization_mode not in (mode, "both"):
-            continue
-        stages.append(Stage(name, f"NSGA-II, {mode} mode", OptimizeOptions(
+
+    def optimisation(mode: str, name: str, robust: RobustSettings | None = None
+                     ) -> OptimizeOptions:
+        # no feasibility stage for a robust search: its one constraint, the yield quantile,
+        # is piecewise constant in the hardpoints, which gives SLSQP's finite differences
+        # nothing to follow (thousands of evaluations for no step)
+        return OptimizeOptions(
             mode=mode, variables=variables,
             selection_file=selection if variables == "selected" else None,
             space=space, threshold_pct=s.threshold_pct,
@@ -145,12 +154,23 @@ def study_stages(settings: StudySettings, out: str | Path, *,
             weights=s.weights, population=s.population, generations=s.generations,
             seed=s.seed, checkpoint_every=s.checkpoint_every,
             resume=resume and (folder / name / CHECKPOINT_NAME).is_file(), travel=travel,
-            restarts=s.restarts, feasibility_starts=s.feasibility_starts,
+            restarts=s.restarts,
+            feasibility_starts=s.feasibility_starts if robust is None else 0,
             tolerance=Tolerance(deg=s.tolerance_deg, mm=s.tolerance_mm),
             steered=None if s.steered_rack_mm is None else SteerGuards(
                 s.steered_rack_mm, s.steered_travel_mm),
-            robust=None if s.robust is None or mode != "exact" else RobustSettings(
-                **s.robust.as_kwargs(), seed=s.seed))))
+            robust=robust)
+
+    for mode, name in (("exact", "optimize"), ("surrogate", "optimize_surrogate")):
+        if s.optimization_mode in (mode, "both"):
+            stages.append(Stage(name, f"NSGA-II, {mode} mode", optimisation(mode, name)))
+    if s.robust is not None:
+        robust = RobustSettings(**s.robust.as_kwargs(), seed=s.seed)
+        stages.append(Stage(ROBUST_STAGE, "NSGA-II, robust (exact mode)",
+                            optimisation("exact", ROBUST_STAGE, robust)))
+        stages.append(Stage("robust", "nominal and robust optimum as built",
+                            RobustCompareOptions(robust, study_constraints(s), s.objectives,
+                                                 travel, s.robust.check_samples)))
     stages.append(Stage("compare", "before/after wear work", wear))
     if s.drive.enabled:
         stages.append(Stage("drive", "duty-weighted wear",
@@ -172,6 +192,11 @@ def _run_stage(stage: Stage, settings: StudySettings, out: Path, log: Log) -> An
     if isinstance(o, DriveWearOptions):
         chosen = load_corner(out / settings.chosen_stage / "chosen.toml")
         return run_drive_wear(corner, chosen, o, folder)
+    if isinstance(o, RobustCompareOptions):
+        designs = {BASELINE: corner,
+                   NOMINAL_OPTIMUM: load_corner(out / settings.chosen_stage / "chosen.toml"),
+                   ROBUST_OPTIMUM: load_corner(out / ROBUST_STAGE / "chosen.toml")}
+        return run_robust_comparison(corner, designs, o, folder)
     if isinstance(o, AnalysesOptions):
         chosen = load_corner(out / settings.chosen_stage / "chosen.toml")
         return run_analyses(corner, chosen, o, folder)

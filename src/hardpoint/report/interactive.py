@@ -18,6 +18,7 @@ from plotly.subplots import make_subplots
 from hardpoint import palette
 from hardpoint.kinematics.outline import PoseOutline
 from hardpoint.kinematics.sweep import Sweep
+from hardpoint.optim.robust_report import RobustComparison
 from hardpoint.palette import Series
 from hardpoint.plotting.bands import Band, data_range, range_levels
 
@@ -287,4 +288,40 @@ def corner_3d(designs: Sequence[tuple[Series, Sequence[PoseOutline]]], *,
         updatemenus=[{"type": "buttons", "direction": "right", "x": 0.0, "y": 1.06,
                       "xanchor": "left", "buttons": buttons, "showactive": True}],
         template="plotly_white", margin={"l": 0, "r": 0, "t": 80, "b": 0})
+    return fig
+
+
+# ----------------------------------------------------------------------- robust bands
+def robust_bands(doc: RobustComparison, *, title: str) -> go.Figure:
+    """Camber and toe against travel of every design of a nominal-against-robust
+    comparison: its drawn curve and the 5-95 % band of its built corners (top), and the
+    5-95 % band as a deviation from the drawn curve (bottom); the same series as
+    :func:`hardpoint.plotting.robust.robust_band_figure`."""
+    from hardpoint.plotting.robust import BAND_PANELS, band_index, comparison_series
+
+    t = np.asarray(doc.travel_mm)
+    lo, hi = band_index(doc, 5.0), band_index(doc, 95.0)
+    fig = make_subplots(rows=2, cols=2, shared_xaxes=True, vertical_spacing=0.1,
+                        subplot_titles=[*(lab for _, lab in BAND_PANELS),
+                                        *(f"built − drawn, {lab}" for _, lab in BAND_PANELS)])
+    for col, (metric, label) in enumerate(BAND_PANELS, start=1):
+        for d, s in zip(doc.designs, comparison_series(doc), strict=True):
+            band, curve = d.band(metric), d.curve(metric)
+            for row, ref in ((1, np.zeros_like(curve)), (2, curve)):
+                fig.add_trace(go.Scatter(
+                    x=np.concatenate([t, t[::-1]]),
+                    y=np.concatenate([band[hi] - ref, (band[lo] - ref)[::-1]]),
+                    fill="toself", fillcolor=_rgba(s.color, 0.22), mode="lines",
+                    line={"width": 0}, legendgroup=s.key, showlegend=False,
+                    hoverinfo="skip"), row=row, col=col)
+                fig.add_trace(go.Scatter(
+                    x=t, y=curve - ref if row == 1 else band[hi] - ref, mode="lines",
+                    name=s.label, legendgroup=s.key, showlegend=row == 1 and col == 1,
+                    line={"color": s.color, "dash": _DASH[s.dash], "width": 2 if row == 1
+                          else 1},
+                    hovertemplate=f"travel %{{x:.1f}} mm<br>{label}: %{{y:.4f}}"
+                                  f"<extra>{s.label}{'' if row == 1 else ', 95 %'}</extra>"),
+                    row=row, col=col)
+        fig.update_xaxes(title_text="travel, mm (jounce +)", row=2, col=col)
+    fig.update_layout(title=title, height=720, **LAYOUT)
     return fig

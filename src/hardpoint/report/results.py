@@ -23,6 +23,7 @@ from hardpoint.drive.report import DriveReport
 from hardpoint.drive.wear_report import DriveWearReport
 from hardpoint.errors import InputError
 from hardpoint.names import GUARD_RESPONSES
+from hardpoint.optim.robust_report import RobustComparison
 from hardpoint.optim.summary import CHANGE_DEFINITION, OptimizationSummary
 
 ON_BOUND_SHARE = 0.01
@@ -304,6 +305,13 @@ def load_analyses(folder: Path) -> AnalysesSummary | None:
     or None when the study has none."""
     path = folder / "summary.json"
     return AnalysesSummary.load(path) if path.is_file() else None
+
+
+def load_robust(folder: Path) -> RobustComparison | None:
+    """``comparison.json`` of a study's robust stage in ``folder`` (:class:`RobustComparison`),
+    or None when the study has none."""
+    path = folder / "comparison.json"
+    return RobustComparison.load(path) if path.is_file() else None
 
 
 def operating_range_mm(drive: DriveReport, share: float = 0.005) -> tuple[float, float] | None:

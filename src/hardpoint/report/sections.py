@@ -21,11 +21,20 @@ from hardpoint.kinematics.responses import baseline_kpi_deg
 from hardpoint.kinematics.sweep import sweep
 from hardpoint.names import POINTS, RESPONSE_DESCRIPTIONS, dv_number
 from hardpoint.optim.constraints import parse_expression
+from hardpoint.optim.robust_report import (
+    NOMINAL_OPTIMUM,
+    ROBUST_OPTIMUM,
+    BuiltDesign,
+    RobustComparison,
+    Spread,
+    YieldEstimate,
+)
 from hardpoint.plotting import save
 from hardpoint.plotting.bands import constraint_bands
 from hardpoint.report import html as report
 from hardpoint.report import interactive
 from hardpoint.report.results import (
+    ConstraintResult,
     FitResult,
     Optimisation,
     SensitivityResult,
@@ -124,6 +133,8 @@ def summary(results: StudyResults, verdict: tuple[str, str]) -> report.Section:
                           f"{w.before_nmm:.1f} → {w.after_nmm:.1f} N·mm, "
                           f"{_pct_change(w.before_nmm, w.after_nmm)}",
                           "good" if w.after_nmm <= w.before_nmm else "bad"))
+    if results.robust is not None:
+        items += robust_facts(results.robust)
     if results.drive_wear is not None:
         items += drive_wear_facts(results.drive_wear)
     if results.drive is not None:
@@ -265,6 +276,167 @@ def chosen_design(results: StudyResults) -> report.Section:
                      table_id="wear"),
     ]
     return report.Section("Chosen design", blocks)
+
+
+# ------------------------------------------------------------------ nominal and robust
+def _yield_text(y: YieldEstimate) -> str:
+    return f"{100 * y.value:.1f} % [{100 * y.low:.1f}, {100 * y.high:.1f}] ({y.passed}/{y.n})"
+
+
+def _spread_text(s: Spread, lo: str = "p5", hi: str = "p95") -> str:
+    a, b = s.percentiles.get(lo), s.percentiles.get(hi)
+    return "–" if a is None or b is None else f"{a:.4f} … {b:.4f}"
+
+
+def _difference(a: float | None, b: float | None, fmt: str = "+.4f") -> str:
+    return "–" if a is None or b is None else format(b - a, fmt)
+
+
+def robust_pair(doc: RobustComparison) -> tuple[BuiltDesign, BuiltDesign] | None:
+    """The nominal and the robust optimum of a study's comparison (None without both)."""
+    try:
+        return doc.design(NOMINAL_OPTIMUM), doc.design(ROBUST_OPTIMUM)
+    except KeyError:
+        return None
+
+
+def robust_verdict(doc: RobustComparison) -> tuple[str, str]:
+    """What the robust optimum trades against the nominal one, in one sentence, and its css
+    (good: higher yield at no loss; warn: a trade; bad: no gain in yield)."""
+    pair = robust_pair(doc)
+    if pair is None:
+        return "", ""
+    nom, rob = pair
+    costs = []
+    for k, expr in enumerate(doc.objectives):
+        a, b = nom.nominal_objectives[k], rob.nominal_objectives[k]
+        if a is None or b is None:
+            continue
+        pct = "" if a == 0.0 else f", {100 * (b - a) / abs(a):+.1f} %"
+        costs.append(f"f{k + 1} = {expr} {a:.4f} → {b:.4f}{pct}")
+    dy = rob.yield_.value - nom.yield_.value
+    text = (f"As drawn, the robust optimum against the nominal optimum: {'; '.join(costs)}. "
+            f"As built, its yield is {100 * rob.yield_.value:.1f} % against "
+            f"{100 * nom.yield_.value:.1f} % ({100 * dy:+.1f} points).")
+    worse = any(a is not None and b is not None and b > a for a, b in
+                zip(nom.nominal_objectives, rob.nominal_objectives, strict=True))
+    css = "bad" if dy <= 0.0 else ("warn" if worse else "good")
+    return text, css
+
+
+def robust_facts(doc: RobustComparison) -> list[tuple[str, str, str]]:
+    """Summary lines: the yield of the nominal and the robust optimum as built."""
+    pair = robust_pair(doc)
+    if pair is None:
+        return []
+    nom, rob = pair
+    return [(f"yield as built ({doc.check_samples} tolerance samples)",
+             f"nominal optimum {_yield_text(nom.yield_)}; robust optimum "
+             f"{_yield_text(rob.yield_)}",
+             "good" if rob.yield_.value >= nom.yield_.value else "bad")]
+
+
+def robust(doc: RobustComparison, png_dir: Path) -> report.Section:
+    """The baseline, the nominal and the robust optimum side by side, as drawn and as built
+    (``robust/comparison.json``): objectives, yields, constraints, responses, hardpoints and
+    the camber and toe bands."""
+    from hardpoint.plotting.robust import robust_band_figure
+
+    designs = doc.designs
+    labels = [d.label for d in designs]
+    pair = robust_pair(doc)
+    diff_col = pair is not None
+    columns = ["quantity", *labels] + (["robust − nominal"] if diff_col else [])
+    rows: list[list[str]] = []
+    css: list[str] = []
+
+    def add(quantity: str, cells: list[str], diff: str = "", style: str = "") -> None:
+        rows.append([quantity, *cells] + ([diff] if diff_col else []))
+        css.append(style)
+
+    for k, expr in enumerate(doc.objectives):
+        name = f"f{k + 1} = {expr}"
+
+        def diff(key: str, k: int = k) -> str:
+            if pair is None:
+                return ""
+            return _difference(getattr(pair[0], key)[k], getattr(pair[1], key)[k])
+
+        add(f"{name}, as drawn", [_g(d.nominal_objectives[k], ".4f") for d in designs],
+            diff("nominal_objectives"))
+        add(f"{name}, {doc.statistic} as built", [_g(d.robust_objectives[k], ".4f")
+                                                  for d in designs], diff("robust_objectives"))
+        add(f"{name}, 5 % … 95 % as built", [_spread_text(d.objective_spread[k])
+                                             for d in designs])
+        add(f"{name}, {doc.statistic} over the search's {doc.samples} samples",
+            [_g(d.search_objectives[k], ".4f") for d in designs], diff("search_objectives"))
+    goal = doc.min_yield
+    add(f"yield as built, {100 * doc.confidence:.0f} % interval",
+        [_yield_text(d.yield_) for d in designs],
+        "" if pair is None else f"{100 * (pair[1].yield_.value - pair[0].yield_.value):+.1f} "
+                                "points",
+        "" if goal is None or pair is None else
+        ("good" if pair[1].yield_.value >= goal else "bad"))
+    add(f"yield over the search's {doc.samples} samples",
+        [_yield_text(d.search_yield) for d in designs])
+    add("built corners that assemble", [f"{100 * d.assembled_share:.1f} %" for d in designs])
+    table = report.Table(
+        "Side by side: as drawn, and as built over the same tolerance samples (objectives "
+        "minimised; yield = share of built corners that assemble and meet every constraint)",
+        columns, rows, row_css=css, table_id="robust")
+
+    c_rows, c_css = [], []
+    for c in doc.constraints:
+        shares = [d.per_constraint.get(c.name) for d in designs]
+        c_rows.append([c.name, c.expression, ConstraintResult(
+            c.name, c.expression, c.lower, c.upper, "", math.nan, True, None, None
+        ).bounds_text.strip(), *(_g(None if v is None else 100 * v, ".1f") + " %"
+                                 for v in shares)])
+        c_css.append("warn" if any(v is not None and v < 1.0 for v in shares) else "")
+    constraints = report.Table("Share of the built corners meeting each constraint on its own",
+                               ["constraint", "expression", "allowed", *labels], c_rows,
+                               row_css=c_css, table_id="robust-constraints")
+
+    r_rows = []
+    for r in designs[0].response_spread:
+        r_rows.append([r, RESPONSE_DESCRIPTIONS.get(r, GUARD_DESCRIPTIONS.get(r, "")),
+                       *(f"{_g(d.nominal.get(r), '.4f')} ({_spread_text(d.response_spread[r])})"
+                         for d in designs)])
+    responses = report.Details("Every response: as drawn (5 % … 95 % as built)", [
+        report.Table("", ["response", "meaning", *labels], r_rows,
+                     table_id="robust-responses")])
+
+    p_rows = []
+    for i, point in enumerate(POINTS):
+        for j, axis in enumerate("xyz"):
+            values = [d.points_mm[i][j] for d in designs]
+            if max(values) - min(values) <= 1e-9:
+                continue
+            p_rows.append([f"{point}.{axis}", *(f"{v:.3f}" for v in values)]
+                          + ([f"{pair[1].points_mm[i][j] - pair[0].points_mm[i][j]:+.3f}"]
+                             if pair is not None else []))
+    points = report.Table("Hardpoints that differ between the designs, mm",
+                          ["coordinate", *labels] + (["robust − nominal"] if diff_col else []),
+                          p_rows, table_id="robust-points")
+
+    title = "Camber and toe: drawn curve and 5-95 % of the built corners"
+    fig = interactive.robust_bands(doc, title=title)
+    save(robust_band_figure(doc), png_dir / "robust_bands.png")
+    verdict, verdict_css = robust_verdict(doc)
+    search = (f"the robust search judged every design over {doc.samples} common samples "
+              f"(seed {doc.seed}) by the {doc.statistic} of each objective"
+              + ("" if doc.min_yield is None else f" with yield ≥ {doc.min_yield:g}"))
+    blocks: list[Any] = [
+        report.Text(f"Tolerances: {doc.tolerances}. Each design is judged at its drawn "
+                    f"hardpoints and over the same {doc.check_samples} fresh tolerance samples "
+                    f"(seed {doc.check_seed}), not the samples it was searched over: {search}. "
+                    f"The yield's interval is the exact binomial (Clopper-Pearson) one. "
+                    f"Evaluated {doc.executor}."),
+    ]
+    if verdict:
+        blocks.append(report.Text(verdict, verdict_css))
+    blocks += [table, report.Figure(fig), constraints, points, responses]
+    return report.Section("Nominal and robust optimum", blocks)
 
 
 # ------------------------------------------------------------------------- verification

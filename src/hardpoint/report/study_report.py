@@ -25,8 +25,9 @@ from hardpoint.drive.report import DriveReport
 from hardpoint.drive.wear_report import DriveWearReport
 from hardpoint.io.corner_file import load as load_corner
 from hardpoint.io.corner_file import load_preset
-from hardpoint.io.study_file import StudySettings
+from hardpoint.io.study_file import ROBUST_STAGE, StudySettings
 from hardpoint.kinematics.sweep import Sweep, sweep
+from hardpoint.optim.robust_report import RobustComparison
 from hardpoint.palette import Series
 from hardpoint.report import html as report
 from hardpoint.report import sections
@@ -37,6 +38,7 @@ from hardpoint.report.results import (
     load_drive_wear,
     load_fit,
     load_optimisation,
+    load_robust,
     load_sensitivity,
 )
 
@@ -69,6 +71,7 @@ class StudyResults:
     drive: DriveReport | None = None
     drive_wear: DriveWearReport | None = None
     analyses: AnalysesSummary | None = None
+    robust: RobustComparison | None = None
 
     @property
     def baseline(self) -> Design:
@@ -92,7 +95,8 @@ def load_results(settings: StudySettings, out: Path) -> StudyResults:
     designs = [Design(palette.series("baseline", f"baseline ({base.name})"), base,
                       sweep(base, travel))]
     optimisations: dict[str, Optimisation] = {}
-    for stage, key in (("optimize", "chosen"), ("optimize_surrogate", "surrogate")):
+    for stage, key in (("optimize", "chosen"), ("optimize_surrogate", "surrogate"),
+                       (ROBUST_STAGE, "robust")):
         folder = out / stage
         if (folder / "summary.json").is_file():
             optimisations[stage] = load_optimisation(folder)
@@ -103,7 +107,8 @@ def load_results(settings: StudySettings, out: Path) -> StudyResults:
         designs.append(Design(palette.series("published"), pub, sweep(pub, travel)))
     return StudyResults(settings, out, tuple(designs), optimisations[settings.chosen_stage],
                         optimisations, load_drive(out / "drive"),
-                        load_drive_wear(out / "drive"), load_analyses(out / "analyses"))
+                        load_drive_wear(out / "drive"), load_analyses(out / "analyses"),
+                        load_robust(out / "robust"))
 
 
 def build_sections(results: StudyResults, png_dir: Path) -> list[report.Section]:
@@ -114,6 +119,7 @@ def build_sections(results: StudyResults, png_dir: Path) -> list[report.Section]
         sections.summary(results, verification.verdict),
         sections.curves(results, png_dir),
         sections.chosen_design(results),
+        *([] if results.robust is None else [sections.robust(results.robust, png_dir)]),
         verification.section,
         sections.geometry(results, png_dir, SLIDER_STEP_MM),
         sections.optimisation(results, png_dir),
