@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from hardpoint.cli.common import add_corner_args, add_out_arg, add_space_args, add_travel_arg
+from hardpoint.cli.executor_args import add_executor_args, executor_from_args
 from hardpoint.defaults import MIN_SAMPLES_PER_TERM, SEED, THRESHOLD_PCT
 
 if TYPE_CHECKING:
@@ -46,6 +47,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                    help="held-out samples (default a quarter of the training sample, >= 10)")
     p.add_argument("--seed", type=int, default=SEED, help=f"random seed (default {SEED})")
     add_travel_arg(p)
+    add_executor_args(p)
     add_out_arg(p, "out/fit")
     p.set_defaults(func=run)
 
@@ -60,7 +62,9 @@ def run(args: argparse.Namespace) -> int:
                          threshold_pct=args.threshold, squares=args.squares,
                          samples_per_term=args.samples_per_term, holdout=args.test,
                          seed=args.seed, travel=travel_from_args(args))
-    show(run_fit(corner, options, args.out, log=print), time.perf_counter() - start)
+    with executor_from_args(args) as executor:
+        done = run_fit(corner, options, args.out, log=print, executor=executor)
+    show(done, time.perf_counter() - start)
     return 0
 
 

@@ -13,6 +13,7 @@ import time
 from typing import TYPE_CHECKING
 
 from hardpoint.cli.common import add_corner_args, add_out_arg, add_space_args, add_travel_arg
+from hardpoint.cli.executor_args import add_executor_args, executor_from_args
 from hardpoint.defaults import SELECTION_RESPONSES, SENSITIVITY_METHODS, THRESHOLD_PCT
 
 if TYPE_CHECKING:
@@ -47,6 +48,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                         "default objectives and constraints; the source study used "
                         f"{','.join(SELECTION_RESPONSES)})")
     add_travel_arg(p)
+    add_executor_args(p)
     add_out_arg(p, "out/sensitivity")
     p.set_defaults(func=run)
 
@@ -63,7 +65,8 @@ def run(args: argparse.Namespace) -> int:
                                  samples=args.samples, seed=args.seed,
                                  threshold_pct=args.threshold, travel=travel_from_args(args),
                                  **by)
-    done = run_sensitivity(corner, options, args.out)
+    with executor_from_args(args) as executor:
+        done = run_sensitivity(corner, options, args.out, executor=executor)
     show(done, options, time.perf_counter() - start)
     return 0
 

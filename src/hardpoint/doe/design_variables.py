@@ -26,6 +26,7 @@ import numpy.typing as npt
 from hardpoint.corner import Corner
 from hardpoint.defaults import HALF_RANGE_MM
 from hardpoint.errors import InputError
+from hardpoint.executor import Executor, concatenate, in_batches, run_chunked
 from hardpoint.names import DESIGN_VARIABLES, RESPONSES, dv_number, variable_index
 
 FloatArray = npt.NDArray[np.float64]
@@ -283,35 +284,69 @@ class KinematicEvaluator:
         Designs per call of the batch kinematics (bounds the memory of one call).
     names : sequence of str
         Responses to compute.
+    executor : Executor, optional
+        Where the designs of a call run, in chunks (default: here, in one go); every
+        design is evaluated on its own, so the numbers are the same on any executor.
     """
 
     def __init__(self, space: DesignSpace, travel_mm: npt.ArrayLike | None = None,
-                 chunk: int = 2048, names: Sequence[str] = RESPONSES) -> None:
+                 chunk: int = 2048, names: Sequence[str] = RESPONSES,
+                 executor: Executor | None = None) -> None:
         self.space = space
         self.names = tuple(names)
         self.travel_mm = None if travel_mm is None else np.asarray(travel_mm, dtype=np.float64)
         self.chunk = int(chunk)
+        self.executor = executor
         self.failures: list[tuple[FloatArray, str]] = []
         self.n_evaluated = 0
 
     def __call__(self, X: npt.ArrayLike) -> dict[str, FloatArray]:
-        from hardpoint.kinematics.responses import (
-            evaluate_points,  # the kinematics, imported on use
-        )
-
         arr = self.space.check_designs(X)
-        parts: list[dict[str, FloatArray]] = []
-        for start in range(0, arr.shape[0], self.chunk):
-            block = arr[start:start + self.chunk]
-            resp, sw = evaluate_points(self.space.corner, self.space.to_points(block),
-                                       self.travel_mm, names=self.names)
-            failed = np.array([m is not None for m in sw.failure], dtype=bool)
-            # a design that fails anywhere in the stroke has no responses at all (even the
-            # design-position ones), so it can never enter a study half-evaluated
-            parts.append({k: np.where(failed, np.nan, np.asarray(v, dtype=np.float64))
-                          for k, v in resp.items()})
-            for i in np.flatnonzero(failed):
-                self.failures.append((block[i].copy(), str(sw.failure[i])))
+        function = _Batched(_DesignResponses(self.space, self.travel_mm, self.names),
+                            self.chunk)
+        if self.executor is None:
+            merged = function(arr)
+        else:  # the same function on chunks of designs (each design on its own)
+            merged = concatenate(run_chunked(function, arr, self.executor)[0])
+        for i, reason in enumerate(merged.pop("failure")):
+            if reason is not None:
+                self.failures.append((arr[i].copy(), str(reason)))
         self.n_evaluated += arr.shape[0]
-        merged = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
         return add_objectives(merged)
+
+
+@dataclass(frozen=True, eq=False)
+class _DesignResponses:
+    """Responses of designs ``X (m, k)`` of a space, NaN for every response of a design that
+    fails anywhere in the stroke, and ``failure`` (m,) object: None or the reason."""
+
+    space: DesignSpace
+    travel_mm: FloatArray | None
+    names: tuple[str, ...]
+
+    def __call__(self, block: FloatArray) -> dict[str, npt.NDArray[Any]]:
+        from hardpoint.kinematics.responses import evaluate_points  # imported on use
+
+        resp, sw = evaluate_points(self.space.corner, self.space.to_points(block),
+                                   self.travel_mm, names=self.names)
+        failed = np.array([m is not None for m in sw.failure], dtype=bool)
+        # a design that fails anywhere in the stroke has no responses at all (even the
+        # design-position ones), so it can never enter a study half-evaluated
+        out: dict[str, npt.NDArray[Any]] = {
+            k: np.where(failed, np.nan, np.asarray(v, dtype=np.float64))
+            for k, v in resp.items()}
+        out["failure"] = np.array([None if not f else str(m)
+                                   for f, m in zip(failed, sw.failure, strict=True)],
+                                  dtype=np.object_)
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class _Batched:
+    """``function`` over sub-batches of ``size`` designs (a chunk on any executor)."""
+
+    function: _DesignResponses
+    size: int
+
+    def __call__(self, block: FloatArray) -> dict[str, npt.NDArray[Any]]:
+        return in_batches(self.function, block, self.size)

@@ -12,6 +12,7 @@ from hardpoint.corner import Corner
 from hardpoint.doe.design_variables import DesignSpace, KinematicEvaluator
 from hardpoint.doe.fit_report import FitReport
 from hardpoint.doe.surrogate import PoorFitWarning, SurfaceFit, fit_surfaces, n_terms
+from hardpoint.executor import Executor
 from hardpoint.io.files import atomic_path
 from hardpoint.pipeline.options import FitOptions
 from hardpoint.pipeline.sensitivity import (
@@ -66,14 +67,15 @@ def fit_space(corner: Corner, options: FitOptions, out: Path, log: Log = quiet
     return selection.design_space(corner, options.space.half_range_mm)
 
 
-def run_fit(corner: Corner, options: FitOptions, out: str | Path, *, log: Log = quiet
-            ) -> FitRun:
+def run_fit(corner: Corner, options: FitOptions, out: str | Path, *, log: Log = quiet,
+            executor: Executor | None = None) -> FitRun:
     """Fit a surface to every response over the selected variables of ``corner``; writes
-    the coefficients, statistics, surfaces and predicted-vs-actual plots into ``out``."""
+    the coefficients, statistics, surfaces and predicted-vs-actual plots into ``out``. The
+    training and held-out samples are evaluated on ``executor`` (default here)."""
     folder = Path(out)
     space = fit_space(corner, options, folder, log)
     travel = options.travel.samples_mm()
-    evaluator = KinematicEvaluator(space, travel)
+    evaluator = KinematicEvaluator(space, travel, executor=executor)
     log(f"fitting {n_terms(space.n_variables, options.squares)} terms over "
         f"{space.n_variables} variables: {', '.join(space.variables)}")
     with warnings.catch_warnings(record=True) as caught:

@@ -15,6 +15,7 @@ from hardpoint.doe.sensitivity import (
     analyse,
     select,
 )
+from hardpoint.executor import Executor
 from hardpoint.io.files import atomic_path
 from hardpoint.pipeline.options import SCREEN_BY, SensitivityOptions, SpaceOptions, Travel
 from hardpoint.plotting import save
@@ -59,10 +60,12 @@ def failure_lines(evaluator: KinematicEvaluator, n_runs: int, what: str) -> tupl
             *(f"    {message}" for _, message in evaluator.failures[:3]))
 
 
-def analyse_and_select(corner: Corner, space: DesignSpace, options: SensitivityOptions
+def analyse_and_select(corner: Corner, space: DesignSpace, options: SensitivityOptions,
+                       executor: Executor | None = None
                        ) -> tuple[SensitivityResult, Selection, KinematicEvaluator]:
-    """Run the study of ``options.method`` on ``space`` and select the variables."""
-    evaluator = KinematicEvaluator(space, options.travel.samples_mm())
+    """Run the study of ``options.method`` on ``space`` and select the variables (its runs
+    on ``executor``, default here)."""
+    evaluator = KinematicEvaluator(space, options.travel.samples_mm(), executor=executor)
     result = analyse(space, evaluator, options.method, n_samples=options.samples,
                      seed=options.seed)
     selection = select(result, options.threshold_pct, options.by,
@@ -103,13 +106,13 @@ def selection_space(corner: Corner, path: Path, space: SpaceOptions, doing: str,
     return space.space(corner, selection.variables, recorded)
 
 
-def run_sensitivity(corner: Corner, options: SensitivityOptions, out: str | Path
-                    ) -> SensitivityRun:
+def run_sensitivity(corner: Corner, options: SensitivityOptions, out: str | Path, *,
+                    executor: Executor | None = None) -> SensitivityRun:
     """Sensitivity of every design variable of ``corner``; writes the tables, the selection
-    and the charts into ``out``."""
+    and the charts into ``out``. The runs are evaluated on ``executor`` (default here)."""
     folder = Path(out)
     space = options.space.space(corner)
-    result, selection, evaluator = analyse_and_select(corner, space, options)
+    result, selection, evaluator = analyse_and_select(corner, space, options, executor)
     folder.mkdir(parents=True, exist_ok=True)
     with atomic_path(folder / "sensitivity.csv") as tmp:
         result.table(selection.variables).to_csv(tmp, index=False, float_format="%.6g")
