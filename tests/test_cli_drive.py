@@ -144,3 +144,23 @@ def test_terrain_overrides_modify_the_preset() -> None:
     assert spec.name == "mare (modified)" and spec.terrain_class == "E"
     assert spec.rocks == terrain.ROCK_POPULATIONS["haworth"] and spec.craters is None
     assert terrain_spec(DriveOptions(rocks=False), corner).rocks is None
+
+
+def test_a_fleet_of_seeds_is_the_same_on_a_local_cluster(tmp_path, capsys) -> None:
+    from hardpoint.cli import main
+
+    common = ["drive", "--preset", "lunar-rover", "--distance-km", "0.1", "--seeds", "1-2,5",
+              "--compare", "lunar-rover-published-opt"]
+    assert main([*common, "--out", str(tmp_path / "here")]) == 0
+    assert main([*common, "--workers", "2", "--out", str(tmp_path / "there")]) == 0
+    out = capsys.readouterr().out
+    assert "fleet: 3 seeds, LocalCluster of 2 workers" in out
+    here = (tmp_path / "here" / "drive_wear.json").read_bytes()
+    assert here == (tmp_path / "there" / "drive_wear.json").read_bytes()
+    doc = json.loads(here)
+    assert doc["settings"]["seeds"] == [1, 2, 5] and len(doc["designs"]) == 2
+    assert main(["drive", "--preset", "lunar-rover", "--workers", "2",
+                 "--out", str(tmp_path / "x")]) == 2
+    assert "--workers/--scheduler = 2: only used with --seeds" in capsys.readouterr().err
+    assert main([*common[:5], "--seeds", "3-1", "--out", str(tmp_path / "y")]) == 2
+    assert "--seeds = '3-1'" in capsys.readouterr().err

@@ -73,3 +73,20 @@ def test_robust_population_and_comparison_identical_on_a_local_cluster(rover, cl
     doc_there = compare_as_built(there, named, check_samples=50, check_seed=5)
     assert doc_there.executor == "LocalCluster of 2 workers"
     assert dataclasses.replace(doc_there, executor=doc_here.executor) == doc_here
+
+
+def test_drive_fleet_identical_on_a_local_cluster(rover, rover_opt, cluster) -> None:
+    from hardpoint.drive.duty import WEAR_METRICS, drive_wear
+    from hardpoint.io.study_file import DriveSettings
+
+    settings = DriveSettings(terrain_preset="worst-case", distance_km=0.15, seeds=(3, 1, 4))
+    here = drive_wear(rover, [rover, rover_opt], settings, labels=("a", "b"))
+    there = drive_wear(rover, [rover, rover_opt], settings, labels=("a", "b"),
+                       executor=cluster)
+    assert here.drive is not None and there.drive is None  # one batch here; chunks there
+    for name in WEAR_METRICS:
+        assert np.array_equal(here.per_seed[name], there.per_seed[name], equal_nan=True)
+    assert here.warnings == there.warnings and any(here.warnings)
+    assert here.assumptions == there.assumptions
+    # the warnings are those of the whole drive (the worst seed), not of one chunk
+    assert here.warnings == tuple(tuple(here.drive.warnings(i)) for i in range(2))

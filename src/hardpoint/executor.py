@@ -243,9 +243,11 @@ class ChunkPlan:
 
 
 def plan_chunks(n: int, seconds_per_design: float, n_workers: int, *,
-                first: int = 0, target_s: float = TARGET_CHUNK_S) -> ChunkPlan:
+                first: int = 0, target_s: float = TARGET_CHUNK_S,
+                min_chunk: int = MIN_CHUNK) -> ChunkPlan:
     """Split designs ``first .. n`` into chunks of about ``target_s`` seconds each, at least
-    :data:`CHUNKS_PER_WORKER` chunks per worker and :data:`MIN_CHUNK` designs per chunk."""
+    :data:`CHUNKS_PER_WORKER` chunks per worker and ``min_chunk`` designs per chunk (1 for
+    items that take seconds each, such as whole drives)."""
     remaining = n - first
     if remaining <= 0:
         return ChunkPlan((), seconds_per_design)
@@ -253,7 +255,7 @@ def plan_chunks(n: int, seconds_per_design: float, n_workers: int, *,
                if seconds_per_design > 0 and math.isfinite(seconds_per_design) else remaining)
     by_balance = math.ceil(remaining / (CHUNKS_PER_WORKER * n_workers)) if n_workers > 1 \
         else remaining
-    size = max(MIN_CHUNK, min(int(by_time), by_balance))
+    size = max(min_chunk, min(int(by_time), by_balance))
     starts = range(first, n, size)
     return ChunkPlan(tuple((a, min(a + size, n)) for a in starts), seconds_per_design)
 
@@ -261,7 +263,8 @@ def plan_chunks(n: int, seconds_per_design: float, n_workers: int, *,
 def run_chunked(function: Callable[[npt.NDArray[Any]], R], items: npt.NDArray[Any],
                 executor: Executor, *, probe: int = 64,
                 on_progress: Callable[[int], None] | None = None,
-                target_s: float = TARGET_CHUNK_S) -> tuple[list[R], ChunkPlan]:
+                target_s: float = TARGET_CHUNK_S,
+                min_chunk: int = MIN_CHUNK) -> tuple[list[R], ChunkPlan]:
     """Apply ``function`` to chunks of ``items`` (split along axis 0) on ``executor``.
 
     The first ``probe`` items are evaluated here (the first one alone, to load compiled
@@ -276,9 +279,12 @@ def run_chunked(function: Callable[[npt.NDArray[Any]], R], items: npt.NDArray[An
     items : ndarray, shape (n, ...)
     executor : Executor
     probe : int
-        Items in the measured first chunk.
+        Items evaluated here first: the first alone, the others timed (``probe = 1``: the
+        first only, untimed; the rest is then split for load balance alone).
     on_progress : callable, optional
         Called with the number of items finished so far.
+    min_chunk : int
+        Fewest items per chunk (see :func:`plan_chunks`).
 
     Returns
     -------
@@ -288,12 +294,13 @@ def run_chunked(function: Callable[[npt.NDArray[Any]], R], items: npt.NDArray[An
     n = int(items.shape[0])
     if n == 0:
         raise ValueError("nothing to evaluate")
-    head = min(max(2, probe), n)
+    head = min(max(1, probe), n)
     warm = function(items[:1])  # loads compiled kernels; not timed
     start = time.perf_counter()
     timed = function(items[1:head]) if head > 1 else None
-    cost = (time.perf_counter() - start) / max(head - 1, 1)
-    plan = plan_chunks(n, cost, executor.n_workers, first=head, target_s=target_s)
+    cost = (time.perf_counter() - start) / (head - 1) if head > 1 else math.nan
+    plan = plan_chunks(n, cost, executor.n_workers, first=head, target_s=target_s,
+                       min_chunk=min_chunk)
     done = [head]
     if on_progress is not None:
         on_progress(head)

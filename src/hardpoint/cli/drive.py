@@ -10,6 +10,7 @@ from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING
 
 from hardpoint.cli.common import add_corner_args, add_out_arg
+from hardpoint.cli.executor_args import add_executor_args
 from hardpoint.defaults import (
     CAMBER_MODE,
     CAMBER_MODES,
@@ -75,8 +76,42 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                         "tyre.damping_n_s_per_m, else an assumed 500)")
     p.add_argument("--camber-mode", choices=CAMBER_MODES, default=CAMBER_MODE,
                    help=f"camber route of the brush model (default {CAMBER_MODE})")
+    fleet = p.add_argument_group(
+        "fleet (many terrains)", "drive the corner (and --compare) over one terrain per seed "
+        "and write drive_wear.json: wear per km, drive-weighted wear and contact per seed, "
+        "their means and the change of --compare; the seeds can run on a Dask cluster")
+    fleet.add_argument("--seeds", metavar="LIST", default=None,
+                       help="seeds of the fleet, e.g. 1,2,3 or 1-20 (the detailed drive, "
+                            "drive.json and the figures, stays on --seed)")
+    add_executor_args(fleet)
     add_out_arg(p, "out/drive")
     p.set_defaults(func=run)
+
+
+def parse_seeds(text: str) -> tuple[int, ...]:
+    """``"1,2,5"`` or ``"1-20"`` (or both, ``"1-4,9"``) as whole numbers >= 0, in order.
+
+    >>> parse_seeds("1-3,7")
+    (1, 2, 3, 7)
+    """
+    from hardpoint.errors import InputError
+
+    seeds: list[int] = []
+    for part in text.split(","):
+        lo, _, hi = part.strip().partition("-")
+        try:
+            a = int(lo)
+            b = int(hi) if hi else a
+        except ValueError:
+            raise InputError("command line", "--seeds", text,
+                             "expected whole numbers and ranges, e.g. 1,2,3 or 1-20") from None
+        if a < 0 or b < a or b - a >= 10_000:
+            raise InputError("command line", "--seeds", text,
+                             "a range is LOW-HIGH with 0 <= LOW <= HIGH, at most 10,000 seeds")
+        seeds += range(a, b + 1)
+    if len(seeds) != len(set(seeds)):
+        raise InputError("command line", "--seeds", text, "a seed is given twice")
+    return tuple(seeds)
 
 
 @contextlib.contextmanager
@@ -105,9 +140,23 @@ def run(args: argparse.Namespace) -> int:
         rock_population=args.rocks, craters=not args.no_craters, rocks=not args.no_rocks,
         speed_kmh=args.speed_kmh, distance_km=args.distance_km, seed=args.seed,
         tyre_damping_n_s_per_m=args.tyre_damping, camber_mode=args.camber_mode)
+    seeds = None if args.seeds is None else parse_seeds(args.seeds)
+    if seeds is None and (args.workers is not None or args.scheduler is not None):
+        from hardpoint.errors import InputError
+
+        raise InputError("command line", "--workers/--scheduler",
+                         args.workers or args.scheduler, "only used with --seeds (a fleet)")
     corner = corner_from_args(args)
     other = other_corner(args.compare) if args.compare else None
     show(run_drive(corner, options, args.out, other, progress=_progress), options)
+    if seeds is not None:
+        from hardpoint.cli.executor_args import executor_from_args
+        from hardpoint.pipeline.drive import run_drive_fleet
+
+        with executor_from_args(args) as executor:
+            print(f"fleet: {len(seeds)} seeds, {executor.description}")
+            show_wear(run_drive_fleet(corner, options, seeds, args.out, other,
+                                      executor=executor))
     return 0
 
 

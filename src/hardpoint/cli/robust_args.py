@@ -17,6 +17,7 @@ from hardpoint.errors import InputError
 
 if TYPE_CHECKING:
     from hardpoint.optim.robust import RobustSettings
+    from hardpoint.optim.robust_report import RobustComparison
 
 
 def add_robust_args(parser: argparse.ArgumentParser) -> None:
@@ -80,3 +81,24 @@ def robust_lines(settings: RobustSettings, path: Path) -> list[str]:
                      f"{100 * d['yield_ci_low']:.1f} .. {100 * d['yield_ci_high']:.1f} %); "
                      f"nominal -> {d['statistic']}: {objs} deg")
     return lines
+
+
+def comparison_lines(doc: RobustComparison, path: Path) -> list[str]:
+    """What ``hardpoint study`` prints about its nominal-against-robust comparison: per
+    design the objectives as drawn, their robust statistic and the yield as built."""
+    lines = [f"as built: {doc.check_samples} fresh tolerance samples ({doc.tolerances}), "
+             f"{doc.executor}"]
+    for d in doc.designs:
+        objectives = ", ".join(
+            f"f{k + 1} {_g(a)} ({doc.statistic} {_g(b)})"
+            for k, (a, b) in enumerate(zip(d.nominal_objectives, d.robust_objectives,
+                                           strict=True)))
+        y = d.yield_
+        lines.append(f"  {d.label:<16} {objectives}; yield {100 * y.value:.1f} % "
+                     f"[{100 * y.low:.1f}, {100 * y.high:.1f}]")
+    lines.append(f"  wrote {path}")
+    return lines
+
+
+def _g(value: float | None) -> str:
+    return "n/a" if value is None else f"{value:.4f}"

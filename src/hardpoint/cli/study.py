@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from hardpoint.cli.common import add_force_arg
+from hardpoint.cli.executor_args import add_executor_args, executor_from_args
 from hardpoint.errors import InputError
 from hardpoint.names import PRESETS
 
@@ -37,6 +38,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     p.add_argument("--resume", action="store_true",
                    help="continue the NSGA-II runs from their checkpoints in DIR (after an "
                         "interruption, or with more generations); the other stages rerun")
+    add_executor_args(p)
     p.set_defaults(func=run)
 
 
@@ -70,6 +72,10 @@ def _show_stage(stage: Stage, done: Any, seconds: float) -> None:
         optimize.show(done, stage.options)  # type: ignore[arg-type]
     elif stage.folder == "drive":
         drive.show_wear(done)
+    elif stage.folder == "robust":
+        from hardpoint.cli.robust_args import comparison_lines
+
+        print("\n".join(comparison_lines(done.comparison, done.files[0])))
     elif stage.folder == "analyses":
         summary = done.summary
         print(f"standard analyses of {', '.join(summary.labels)}: {len(done.files)} files")
@@ -116,8 +122,9 @@ def run(args: argparse.Namespace) -> int:
             console.print(f"[green]done[/green] in {seconds:.1f} s")
 
     try:
-        finished = run_study(settings, args.out, resume=args.resume, log=print,
-                             on_stage=on_stage, on_done=on_done)
+        with executor_from_args(args) as executor:
+            finished = run_study(settings, args.out, resume=args.resume, log=print,
+                                 on_stage=on_stage, on_done=on_done, executor=executor)
     finally:
         while beat:
             beat.pop().stop()

@@ -25,9 +25,11 @@ import numpy as np
 import numpy.typing as npt
 
 from hardpoint.corner import Corner
+from hardpoint.drive import quarter_car as qcar
 from hardpoint.drive import terrain
-from hardpoint.drive.simulation import Drive, drive, wheel_width_m
+from hardpoint.drive.simulation import Drive, design_warnings, drive, wheel_width_m
 from hardpoint.errors import InputError
+from hardpoint.executor import Executor, run_chunked
 from hardpoint.io.study_file import DriveSettings
 from hardpoint.kinematics.sweep import sweep_batch
 
@@ -54,8 +56,9 @@ class DriveWear:
         The drive's warnings per design.
     assumptions : tuple of str
         The drive's assumptions (tyre damping, bottoming, constant speed, ...).
-    drive : Drive
-        The full drive result.
+    drive : Drive or None
+        The full drive result (time histories, histograms) when the drive ran in one
+        batch here; None for a fleet on an executor (its seeds ran in chunks elsewhere).
     """
 
     labels: tuple[str, ...]
@@ -63,7 +66,7 @@ class DriveWear:
     per_seed: dict[str, FloatArray]
     warnings: tuple[tuple[str, ...], ...]
     assumptions: tuple[str, ...]
-    drive: Drive
+    drive: Drive | None = None
 
     def mean(self, name: str) -> FloatArray:
         """Mean of metric ``name`` over the seeds, shape (n_designs,)."""
@@ -113,7 +116,9 @@ def _finite(x: float) -> float | None:
 
 def drive_wear(corner: Corner, designs: Sequence[Corner], settings: DriveSettings | None = None,
                *, labels: Sequence[str] | None = None, travel_mm: npt.ArrayLike | None = None,
-               camber_mode: str = "parts") -> DriveWear:
+               camber_mode: str = "parts", executor: Executor | None = None,
+               terrain_spec: terrain.TerrainSpec | None = None,
+               quarter_car: dict[str, float | bool | None] | None = None) -> DriveWear:
     """Drive ``designs`` (e.g. the baseline and the chosen corner) over the same terrain.
 
     Parameters
@@ -130,6 +135,13 @@ def drive_wear(corner: Corner, designs: Sequence[Corner], settings: DriveSetting
         Travel samples of the kinematic sweep, mm (default: the sweep's default stroke).
     camber_mode : str
         Camber route of the brush model.
+    executor : Executor, optional
+        Run the seeds in chunks there (a fleet; the same numbers as one batch here, but no
+        :attr:`DriveWear.drive`); default: one batch here.
+    terrain_spec : TerrainSpec, optional
+        Instead of the preset of ``settings`` (e.g. with its craters left out).
+    quarter_car : dict, optional
+        Overrides of the quarter car's fields (see :func:`hardpoint.drive.simulation.drive`).
 
     Returns
     -------
@@ -142,15 +154,76 @@ def drive_wear(corner: Corner, designs: Sequence[Corner], settings: DriveSetting
     if len(names) != len(designs):
         raise InputError("drive", "labels", list(names), f"need one per design ({len(designs)})")
     points = np.stack([d.points for d in designs])
-    sw = sweep_batch(corner, points, travel_mm)
-    spec = terrain.preset(s.terrain_preset, wheel_width_m=wheel_width_m(corner))
-    result = drive(corner, sw, terrain_spec=spec, speeds_kmh=s.speed_kmh,
-                   distance_km=s.distance_km, seeds=s.seeds, camber_mode=camber_mode)
-    per_seed = {name: np.array(result.metrics[name][:, :, 0]) for name in WEAR_METRICS}
-    warns = tuple(tuple(result.warnings(i)) for i in range(len(designs)))
-    assumptions = tuple(str(a) for a in result.settings()["assumptions"])  # type: ignore[attr-defined]
+    spec = terrain_spec or terrain.preset(s.terrain_preset, wheel_width_m=wheel_width_m(corner))
+    travel = None if travel_mm is None else np.asarray(travel_mm, dtype=np.float64)
+    fleet = _SeedDrives(corner, points, travel, spec, s.speed_kmh, s.distance_km, camber_mode,
+                        dict(quarter_car or {}))
+    if executor is None:
+        result = fleet.drive(s.seeds)
+        parts = [_FleetPart.of(result)]
+    else:
+        # one chunk per seed or a few: every lane (design, seed) is integrated on its own,
+        # so the numbers do not depend on how the seeds are grouped
+        result = None
+        parts, _ = run_chunked(fleet, np.asarray(s.seeds, dtype=np.int64), executor,
+                               probe=1, min_chunk=1)
+    metrics = {k: np.concatenate([p.metrics[k] for p in parts], axis=1)
+               for k in parts[0].metrics}
+    first = parts[0]
+    warns = tuple(tuple(design_warnings(
+        {k: v[i] for k, v in metrics.items()}, ok=bool(first.ok[i]),
+        body_damping_ratio=float(first.body_damping_ratio[i]), swept_mm=first.swept_mm,
+        tyre_bottoming_mm=first.tyre_bottoming_mm)) for i in range(len(designs)))
+    per_seed = {name: np.array(metrics[name][:, :, 0]) for name in WEAR_METRICS}
     return DriveWear(labels=names, settings=s, per_seed=per_seed, warnings=warns,
-                     assumptions=assumptions, drive=result)
+                     assumptions=first.assumptions, drive=result)
+
+
+@dataclass(frozen=True, eq=False)
+class _FleetPart:
+    """What a chunk of seeds sends back: every metric (n_designs, n_seeds_of_chunk,
+    n_speeds) and what the warnings and assumptions need."""
+
+    metrics: dict[str, FloatArray]
+    ok: npt.NDArray[np.bool_]
+    body_damping_ratio: FloatArray
+    swept_mm: tuple[float, float]
+    tyre_bottoming_mm: float | None
+    assumptions: tuple[str, ...]
+
+    @classmethod
+    def of(cls, d: Drive) -> _FleetPart:
+        zeta = np.full(d.ok.size, np.nan)
+        zeta[d.ok] = qcar.damping_ratios(d.quarter_car).body
+        travel = d.sweep.travel_mm
+        return cls({k: np.asarray(v) for k, v in d.metrics.items()}, np.asarray(d.ok), zeta,
+                   (float(travel[0]), float(travel[-1])),
+                   d.quarter_car.tyre_bottoming_mm,
+                   tuple(str(a) for a in d.settings()["assumptions"]))  # type: ignore[attr-defined]
+
+
+@dataclass(frozen=True, eq=False)
+class _SeedDrives:
+    """The designs driven over the terrain of a chunk of seeds (picklable, for any
+    executor)."""
+
+    corner: Corner
+    points: FloatArray
+    travel_mm: FloatArray | None
+    spec: terrain.TerrainSpec
+    speed_kmh: float
+    distance_km: float
+    camber_mode: str
+    quarter_car: dict[str, float | bool | None]
+
+    def drive(self, seeds: Sequence[int]) -> Drive:
+        sw = sweep_batch(self.corner, self.points, self.travel_mm)
+        return drive(self.corner, sw, terrain_spec=self.spec, speeds_kmh=self.speed_kmh,
+                     distance_km=self.distance_km, seeds=tuple(int(k) for k in seeds),
+                     camber_mode=self.camber_mode, quarter_car=self.quarter_car)
+
+    def __call__(self, seeds: npt.NDArray[np.int64]) -> _FleetPart:
+        return _FleetPart.of(self.drive(seeds.tolist()))
 
 
 __all__ = ["WEAR_METRICS", "DriveWear", "drive_wear"]

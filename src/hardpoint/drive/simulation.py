@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any, overload
 
@@ -232,34 +232,13 @@ class Drive:
         bottomed on its inner frame.
         """
         if not self.ok[design]:
-            return ["this design's kinematic sweep failed: no drive"]
+            return design_warnings({}, ok=False)
         d = int(np.searchsorted(self._valid, design))
-        out = []
-        zeta = float(qcar.damping_ratios(self.quarter_car).body[d])
-        if zeta < BODY_DAMPING_WARN:
-            out.append(f"body-mode damping ratio {100 * zeta:.2g} % is under "
-                       f"{100 * BODY_DAMPING_WARN:g} %: each bounce keeps most of its speed")
-        m = self.metrics
-        unseated = float(np.max(m["spring_unseated_fraction"][design]))
-        if unseated > UNSEATED_WARN:
-            out.append(f"the spring is unseated (beyond its free length) {100 * unseated:.3g} % "
-                       f"of the drive (> {100 * UNSEATED_WARN:g} %)")
-        past = float(np.max(m["past_table_fraction"][design]))
-        if past > 0.0:
-            sw = self.sweep.travel_mm
-            lo, hi = np.min(m["travel_min_mm"][design]), np.max(m["travel_max_mm"][design])
-            out.append(f"travel leaves the swept range {sw[0]:g}..{sw[-1]:g} mm for "
-                       f"{100 * past:.3g} % of the drive (from {lo:.4g} to {hi:.4g} mm); the "
-                       "kinematics are held at the stroke ends there")
-        bottomed = float(np.max(m["tyre_bottoming_fraction"][design]))
-        if bottomed > 0.0:
-            limit = self.quarter_car.tyre_bottoming_mm
-            out.append(f"the tyre bottoms on its inner frame ({limit:.4g} mm) for "
-                       f"{100 * bottomed:.3g} % of the time in contact: the frame carries up "
-                       f"to {np.max(m['peak_frame_load_n'][design]):.4g} N and penetrates "
-                       f"the ground by up to "
-                       f"{np.max(m['max_frame_penetration_mm'][design]):.3g} mm")
-        return out
+        return design_warnings(
+            {k: v[design] for k, v in self.metrics.items()}, ok=True,
+            body_damping_ratio=float(qcar.damping_ratios(self.quarter_car).body[d]),
+            swept_mm=(float(self.sweep.travel_mm[0]), float(self.sweep.travel_mm[-1])),
+            tyre_bottoming_mm=self.quarter_car.tyre_bottoming_mm)
 
     def _tyre(self) -> Any:
         return _tyre_model(self.corner)
@@ -340,6 +319,43 @@ class Drive:
                 *_tyre_model(self.corner).assumptions,
             ],
         }
+
+
+def design_warnings(metrics: Mapping[str, FloatArray], *, ok: bool,
+                    body_damping_ratio: float = math.nan,
+                    swept_mm: tuple[float, float] = (math.nan, math.nan),
+                    tyre_bottoming_mm: float | None = None) -> list[str]:
+    """The warnings of :meth:`Drive.warnings` for one design from its metrics over every
+    seed and speed (arrays (n_seeds, n_speeds)), the body mode's damping ratio, the swept
+    travel range (mm) and the tyre's bottoming deflection (mm); ``ok`` false: its sweep
+    failed."""
+    if not ok:
+        return ["this design's kinematic sweep failed: no drive"]
+    out = []
+    zeta = body_damping_ratio
+    if zeta < BODY_DAMPING_WARN:
+        out.append(f"body-mode damping ratio {100 * zeta:.2g} % is under "
+                   f"{100 * BODY_DAMPING_WARN:g} %: each bounce keeps most of its speed")
+    m = metrics
+    unseated = float(np.max(m["spring_unseated_fraction"]))
+    if unseated > UNSEATED_WARN:
+        out.append(f"the spring is unseated (beyond its free length) {100 * unseated:.3g} % "
+                   f"of the drive (> {100 * UNSEATED_WARN:g} %)")
+    past = float(np.max(m["past_table_fraction"]))
+    if past > 0.0:
+        lo, hi = np.min(m["travel_min_mm"]), np.max(m["travel_max_mm"])
+        out.append(f"travel leaves the swept range {swept_mm[0]:g}..{swept_mm[1]:g} mm for "
+                   f"{100 * past:.3g} % of the drive (from {lo:.4g} to {hi:.4g} mm); the "
+                   "kinematics are held at the stroke ends there")
+    bottomed = float(np.max(m["tyre_bottoming_fraction"]))
+    if bottomed > 0.0:
+        limit = "?" if tyre_bottoming_mm is None else f"{tyre_bottoming_mm:.4g}"
+        out.append(f"the tyre bottoms on its inner frame ({limit} mm) for "
+                   f"{100 * bottomed:.3g} % of the time in contact: the frame carries up "
+                   f"to {np.max(m['peak_frame_load_n']):.4g} N and penetrates "
+                   f"the ground by up to "
+                   f"{np.max(m['max_frame_penetration_mm']):.3g} mm")
+    return out
 
 
 def wheel_width_m(corner: Corner) -> float:
@@ -847,5 +863,5 @@ def _evaluate(sim: integ.Simulation, curves: _Curves, tyre, speeds_m_s: FloatArr
 
 
 __all__ = ["BODY_DAMPING_WARN", "CONSTANT_SPEED", "DEFAULT_TERRAIN_PRESET", "HISTOGRAMS",
-           "METRICS", "UNSEATED_WARN", "Drive", "Histogram", "drive", "terrain_summary",
-           "wheel_width_m"]
+           "METRICS", "UNSEATED_WARN", "Drive", "Histogram", "design_warnings", "drive",
+           "terrain_summary", "wheel_width_m"]

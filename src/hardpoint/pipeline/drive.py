@@ -6,7 +6,7 @@
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from contextlib import AbstractContextManager, nullcontext
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,7 +19,10 @@ from hardpoint.drive.duty import DriveWear, drive_wear
 from hardpoint.drive.report import DriveReport
 from hardpoint.drive.simulation import Drive, drive, wheel_width_m
 from hardpoint.drive.wear_report import DriveWearReport
+from hardpoint.errors import InputError
+from hardpoint.executor import Executor
 from hardpoint.io.files import atomic_path
+from hardpoint.io.study_file import DriveSettings
 from hardpoint.kinematics.sweep import sweep
 from hardpoint.pipeline.options import DriveOptions, DriveWearOptions
 from hardpoint.plotting import save
@@ -138,7 +141,8 @@ def run_drive(corner: Corner, options: DriveOptions, out: str | Path,
 
 
 DRIVE_WEAR_FILE = "drive_wear.json"
-"""The file of a study's ``drive`` stage (:class:`~hardpoint.drive.wear_report.DriveWearReport`)."""
+"""The file of a study's ``drive`` stage and of a fleet of ``hardpoint drive --seeds``."""
+
 
 
 @dataclass(frozen=True, eq=False)
@@ -160,13 +164,46 @@ class DriveWearRun:
 
 
 def run_drive_wear(corner: Corner, chosen: Corner, options: DriveWearOptions,
-                   out: str | Path) -> DriveWearRun:
+                   out: str | Path, *, executor: Executor | None = None) -> DriveWearRun:
     """A study's ``drive`` stage: drive the baseline ``corner`` and the ``chosen`` design
     over the same terrain (:func:`hardpoint.drive.duty.drive_wear`, labels ``"baseline"``
-    and ``"chosen"``) and write :data:`DRIVE_WEAR_FILE` into ``out``."""
+    and ``"chosen"``; its seeds in chunks on ``executor`` when given) and write
+    :data:`DRIVE_WEAR_FILE` into ``out``."""
     folder = Path(out)
     wear = drive_wear(corner, [corner, chosen], options.drive, labels=("baseline", "chosen"),
-                      travel_mm=options.travel.samples_mm(), camber_mode=options.camber_mode)
+                      travel_mm=options.travel.samples_mm(), camber_mode=options.camber_mode,
+                      executor=executor)
+    report = DriveWearReport.of(wear)
+    folder.mkdir(parents=True, exist_ok=True)
+    path = report.save(folder / DRIVE_WEAR_FILE)
+    return DriveWearRun(report, wear, (path,))
+
+
+def run_drive_fleet(corner: Corner, options: DriveOptions, seeds: Sequence[int],
+                    out: str | Path, other: Corner | None = None, *,
+                    executor: Executor | None = None) -> DriveWearRun:
+    """``hardpoint drive --seeds``: drive ``corner`` (and ``other``) over the terrain of
+    every seed (the options' terrain, speed, distance and tyre), the seeds in chunks on
+    ``executor`` when given (the same numbers as here), and write :data:`DRIVE_WEAR_FILE`
+    (per design and seed the wear and contact metrics, their means and the change of
+    ``other`` from ``corner``) into ``out``."""
+    if not seeds:
+        raise InputError("command line", "--seeds", list(seeds), "give at least one seed")
+    folder = Path(out)
+    spec = terrain_spec(options, corner)
+    designs, labels = [corner], [corner.name]
+    if other is not None:
+        designs.append(other)
+        labels.append(other.name if other.name != corner.name else f"{other.name} (compare)")
+    overrides: dict[str, float | bool | None] = {}
+    if options.tyre_damping_n_s_per_m is not None:
+        overrides["tyre_damping_n_s_per_m"] = options.tyre_damping_n_s_per_m
+    settings = DriveSettings(terrain_preset=spec.name, speed_kmh=options.speed_kmh,
+                             distance_km=options.distance_km,
+                             seeds=tuple(int(k) for k in seeds))
+    wear = drive_wear(corner, designs, settings, labels=labels,
+                      camber_mode=options.camber_mode, executor=executor,
+                      terrain_spec=spec, quarter_car=overrides)
     report = DriveWearReport.of(wear)
     folder.mkdir(parents=True, exist_ok=True)
     path = report.save(folder / DRIVE_WEAR_FILE)

@@ -33,6 +33,7 @@ from typing import Any
 
 from hardpoint.analyses.maps import SteerGuards
 from hardpoint.errors import HardpointError
+from hardpoint.executor import Executor
 from hardpoint.io.corner_file import load as load_corner
 from hardpoint.io.study_file import ROBUST_STAGE, StudySettings
 from hardpoint.optim.constraints import (
@@ -181,7 +182,8 @@ def study_stages(settings: StudySettings, out: str | Path, *,
     return tuple(stages)
 
 
-def _run_stage(stage: Stage, settings: StudySettings, out: Path, log: Log) -> Any:
+def _run_stage(stage: Stage, settings: StudySettings, out: Path, log: Log,
+               executor: Executor | None) -> Any:
     corner = settings.corner()
     folder = out / stage.folder
     o = stage.options
@@ -191,12 +193,12 @@ def _run_stage(stage: Stage, settings: StudySettings, out: Path, log: Log) -> An
         return run_compare(corner, other, o, folder)
     if isinstance(o, DriveWearOptions):
         chosen = load_corner(out / settings.chosen_stage / "chosen.toml")
-        return run_drive_wear(corner, chosen, o, folder)
+        return run_drive_wear(corner, chosen, o, folder, executor=executor)
     if isinstance(o, RobustCompareOptions):
         designs = {BASELINE: corner,
                    NOMINAL_OPTIMUM: load_corner(out / settings.chosen_stage / "chosen.toml"),
                    ROBUST_OPTIMUM: load_corner(out / ROBUST_STAGE / "chosen.toml")}
-        return run_robust_comparison(corner, designs, o, folder)
+        return run_robust_comparison(corner, designs, o, folder, executor=executor)
     if isinstance(o, AnalysesOptions):
         chosen = load_corner(out / settings.chosen_stage / "chosen.toml")
         return run_analyses(corner, chosen, o, folder)
@@ -205,17 +207,17 @@ def _run_stage(stage: Stage, settings: StudySettings, out: Path, log: Log) -> An
     if isinstance(o, WearOptions):
         return run_wear(corner, o, folder)
     if isinstance(o, SensitivityOptions):
-        return run_sensitivity(corner, o, folder)
+        return run_sensitivity(corner, o, folder, executor=executor)
     if isinstance(o, FitOptions):
-        return run_fit(corner, o, folder, log=log)
-    return run_optimize(corner, o, folder, log=log)
+        return run_fit(corner, o, folder, log=log, executor=executor)
+    return run_optimize(corner, o, folder, log=log, executor=executor)
 
 
 def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
               log: Log = quiet,
               on_stage: Callable[[int, int, Stage], None] | None = None,
               on_done: Callable[[int, int, Stage, Any, float], None] | None = None,
-              ) -> StudyRun:
+              executor: Executor | None = None) -> StudyRun:
     """Run every stage of the study into ``out`` and write ``out/report.html``.
 
     Parameters
@@ -230,6 +232,10 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
     on_stage, on_done : callable, optional
         Called before each stage with ``(k, n, stage)`` and after it with
         ``(k, n, stage, outcome, seconds)`` (``n`` counts the report as the last stage).
+    executor : Executor, optional
+        Where the batches run: the sensitivity runs, the response-surface samples, the
+        robust search's populations and the comparison, the drive's seeds (default: here;
+        the numbers are the same on any executor).
 
     Raises
     ------
@@ -250,7 +256,7 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
             on_stage(k, n, stage)
         t0 = time.perf_counter()
         try:
-            runs[stage.folder] = _run_stage(stage, settings, folder, log)
+            runs[stage.folder] = _run_stage(stage, settings, folder, log, executor)
         except HardpointError as exc:
             raise HardpointError(f"stage {k}/{n} ({stage.title}): {exc}") from exc
         times.append((stage.title, time.perf_counter() - t0))
