@@ -138,7 +138,6 @@ def test_study_runs_the_robust_search_and_the_comparison_only_when_asked(tmp_pat
     assert isinstance(nominal, OptimizeOptions) and isinstance(robust, OptimizeOptions)
     assert nominal.robust is None and nominal.feasibility_starts == 8
     assert robust.robust == RobustSettings(samples=8, quantile=0.9, min_yield=0.99, seed=1)
-    assert robust.feasibility_starts == 0
     compare = stages["robust"].options
     assert isinstance(compare, RobustCompareOptions)
     assert (compare.check_samples, compare.seed) == (300, 2)

@@ -179,6 +179,7 @@ def test_optimize_cli_robust(tmp_path, capsys) -> None:
     doc = json.loads((out / "robust.json").read_text())
     assert [d["design"] for d in doc["designs"]] == ["baseline", "robust optimum"]
     assert "robust: 8 common tolerance samples, q0.95 of each objective, yield >= 0.9" in text
+    assert "robust: no feasibility stage" in text  # SLSQP cannot follow the yield quantile
     pareto = (out / "pareto.csv").read_text().splitlines()[0]
     assert "g[yield>=0.9]" in pareto
     code = main(["optimize", "--preset", "lunar-rover", "--robust", "--robust-quantile", "2",

@@ -205,6 +205,10 @@ def run_optimize(corner: Corner, options: OptimizeOptions, out: str | Path, *,
                             options.robust, travel_mm=travel, executor=executor)
         model_id = exact.model_id()
         log(f"  robust: {options.robust.describe()}")
+        if options.feasibility_starts:
+            log("  robust: no feasibility stage (its one constraint, the yield quantile, is "
+                "piecewise constant in the hardpoints: SLSQP's finite differences have "
+                "nothing to follow)")
     result = optimize(
         corner, space, constraints=options.constraints, weights=options.weights,
         exact_model=exact, mode=options.mode, objective_expressions=options.objectives,
@@ -212,7 +216,8 @@ def run_optimize(corner: Corner, options: OptimizeOptions, out: str | Path, *,
         n_gen=options.generations, seed=options.seed, checkpoint_dir=folder,
         checkpoint_every=options.checkpoint_every, resume=options.resume,
         on_generation=on_generation, model_id=model_id, restarts=options.restarts,
-        feasibility_starts=options.feasibility_starts, tolerance=options.tolerance,
+        feasibility_starts=0 if options.robust is not None else options.feasibility_starts,
+        tolerance=options.tolerance,
         # a screened set may be widened when it cannot meet the constraints; a user's
         # own list of variables is kept as given
         extend_variables=options.variables.strip() == "selected")

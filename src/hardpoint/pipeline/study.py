@@ -143,9 +143,6 @@ def study_stages(settings: StudySettings, out: str | Path, *,
 
     def optimisation(mode: str, name: str, robust: RobustSettings | None = None
                      ) -> OptimizeOptions:
-        # no feasibility stage for a robust search: its one constraint, the yield quantile,
-        # is piecewise constant in the hardpoints, which gives SLSQP's finite differences
-        # nothing to follow (thousands of evaluations for no step)
         return OptimizeOptions(
             mode=mode, variables=variables,
             selection_file=selection if variables == "selected" else None,
@@ -155,8 +152,7 @@ def study_stages(settings: StudySettings, out: str | Path, *,
             weights=s.weights, population=s.population, generations=s.generations,
             seed=s.seed, checkpoint_every=s.checkpoint_every,
             resume=resume and (folder / name / CHECKPOINT_NAME).is_file(), travel=travel,
-            restarts=s.restarts,
-            feasibility_starts=s.feasibility_starts if robust is None else 0,
+            restarts=s.restarts, feasibility_starts=s.feasibility_starts,
             tolerance=Tolerance(deg=s.tolerance_deg, mm=s.tolerance_mm),
             steered=None if s.steered_rack_mm is None else SteerGuards(
                 s.steered_rack_mm, s.steered_travel_mm),
