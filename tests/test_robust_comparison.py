@@ -146,3 +146,56 @@ def test_study_runs_the_robust_search_and_the_comparison_only_when_asked(tmp_pat
         data["optimization"]["robust"] = {"check_samples": bad}
         with pytest.raises(InputError, match=r"^s.toml: optimization.robust.check_samples = "):
             study.parse(data, "s.toml")
+
+
+ROBUST_STUDY = """
+[corner]
+preset = "lunar-rover"
+[travel]
+points = 25
+[optimization]
+mode = "exact"
+population = 8
+generations = 2
+restarts = 1
+feasibility_starts = 0
+robust = { samples = 8, quantile = 0.9, min_yield = 0.5, check_samples = 64 }
+[drive]
+enabled = false
+[analyses]
+enabled = false
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.browser
+def test_a_robust_study_reports_both_optima_side_by_side(tmp_path: Path, capsys) -> None:
+    from browser import chromium
+    from hardpoint.cli import main
+    from hardpoint.io.corner_file import load
+    from hardpoint.report.results import load_robust
+
+    (tmp_path / "s.toml").write_text(ROBUST_STUDY)
+    out = tmp_path / "out"
+    assert main(["study", str(tmp_path / "s.toml"), "--out", str(out)]) == 0
+    assert "as built: 64 fresh tolerance samples" in capsys.readouterr().out
+    doc = load_robust(out / "robust")
+    assert doc is not None
+    assert doc.labels == ("baseline", "nominal optimum", "robust optimum")
+    for d, folder in zip(doc.designs[1:], ("optimize", "optimize_robust"), strict=True):
+        assert np.array_equal(np.array(d.points_mm), load(out / folder / "chosen.toml").points)
+    assert (out / "report" / "robust_bands.png").is_file()
+    with chromium(tmp_path / "profile") as driver:
+        driver.get((out / "report.html").resolve().as_uri())
+        titles = driver.execute_script(
+            "return Array.from(document.querySelectorAll('section h2')).map(h => h.textContent)")
+        assert titles[2:4] == ["Chosen design", "Nominal and robust optimum"]
+        driver.set_script_timeout(120)
+        driver.execute_async_script("const done = arguments[arguments.length - 1];"
+                                    "hardpointRenderAll().then(() => done(true));")
+        bands = driver.execute_script("""
+            const d = Array.from(document.querySelectorAll('.plotly-graph-div')).find(
+              d => d._fullLayout && d._fullLayout.title.text.startsWith('Camber and toe'));
+            return d ? d.data.length : 0""")
+        assert bands == 3 * 2 * 2 * 2  # designs x (band, line) x rows x columns
+        assert [e for e in driver.get_log("browser") if e["level"] == "SEVERE"] == []
