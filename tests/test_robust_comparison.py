@@ -111,9 +111,12 @@ def test_the_section_says_what_the_robust_design_trades(compared, tmp_path: Path
     better_yield = dataclasses.replace(
         doc.designs[1], nominal_objectives=tuple(v + 1.0 for v in base.nominal_objectives),
         yield_=dataclasses.replace(base.yield_, value=min(1.0, base.yield_.value + 0.2)))
-    three = dataclasses.replace(doc, designs=(base, nominal, better_yield))
+    three = dataclasses.replace(doc, designs=(base, nominal, better_yield), min_yield=None)
     text, css = sections.robust_verdict(three)
     assert css == "warn" and "+20.0 points" in text  # a trade: worse as drawn, higher yield
+    unmet = dataclasses.replace(three, min_yield=better_yield.search_yield.value + 0.01)
+    text, css = sections.robust_verdict(unmet)
+    assert css == "bad" and "found no design with yield" in text
     worse = dataclasses.replace(better_yield, yield_=base.yield_)
     assert sections.robust_verdict(dataclasses.replace(three, designs=(base, nominal, worse))
                                    )[1] == "bad"

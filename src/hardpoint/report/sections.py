@@ -321,6 +321,12 @@ def robust_verdict(doc: RobustComparison) -> tuple[str, str]:
     worse = any(a is not None and b is not None and b > a for a, b in
                 zip(nom.nominal_objectives, rob.nominal_objectives, strict=True))
     css = "bad" if dy <= 0.0 else ("warn" if worse else "good")
+    if doc.min_yield is not None and rob.search_yield.value < doc.min_yield:
+        text += (f" The robust search found no design with yield ≥ {doc.min_yield:g} over its "
+                 f"{doc.samples} samples (its optimum reaches "
+                 f"{100 * rob.search_yield.value:.1f} %): give it more generations or a "
+                 "larger population, or loosen the constraints or the tolerances.")
+        css = "bad"
     return text, css
 
 
