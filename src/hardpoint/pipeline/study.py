@@ -165,7 +165,7 @@ def study_stages(settings: StudySettings, out: str | Path, *,
         robust = RobustSettings(**s.robust.as_kwargs(), seed=s.seed)
         stages.append(Stage(ROBUST_STAGE, "NSGA-II, robust (exact mode)",
                             optimisation("exact", ROBUST_STAGE, robust)))
-        stages.append(Stage("robust", "nominal and robust optimum as built",
+        stages.append(Stage("robust", "nominal vs robust, as built",
                             RobustCompareOptions(robust, study_constraints(s), s.objectives,
                                                  travel, s.robust.check_samples)))
     stages.append(Stage("compare", "before/after wear work", wear))
