@@ -15,8 +15,8 @@ from hardpoint.optim.optimize import ModelOutput, penalised
 from hardpoint.optim.robust import (
     RobustModel,
     RobustSettings,
+    compare_as_built,
     robust_optimize,
-    robust_summary_document,
 )
 
 TRAVEL = np.linspace(-120.0, 120.0, 25)
@@ -118,11 +118,12 @@ def test_robust_optimize_reports_robust_values(rover) -> None:
     # responses are those of the designs as drawn
     r, _ = evaluate_points(rover, result.space.to_points(result.X), TRAVEL)
     np.testing.assert_array_equal(result.responses["Tx"], r["Tx"])
-    doc = robust_summary_document(model, {"baseline": rover.points,
-                                          "robust": result.chosen_corner.points})
-    assert [d["design"] for d in doc["designs"]] == ["baseline", "robust"]
-    assert doc["designs"][1]["robust_objectives"] == pytest.approx(
-        result.F[result.chosen].tolist())
+    doc = compare_as_built(model, {"baseline": rover.points,
+                                   "robust": result.chosen_corner.points},
+                           check_samples=16, check_seed=9)
+    assert doc.labels == ("baseline", "robust")
+    # over the search's own samples, the chosen design's figures are the search's
+    assert doc.designs[1].search_objectives == pytest.approx(result.F[result.chosen].tolist())
 
 
 @pytest.mark.parametrize(("kwargs", "key"), [
@@ -165,9 +166,8 @@ def test_study_file_robust_table() -> None:
 
 
 def test_optimize_cli_robust(tmp_path, capsys) -> None:
-    import json
-
     from hardpoint.cli import main
+    from hardpoint.optim.robust_report import RobustComparison
 
     out = tmp_path / "rob"
     assert main(["optimize", "--preset", "lunar-rover", "--variables",
@@ -176,8 +176,9 @@ def test_optimize_cli_robust(tmp_path, capsys) -> None:
                  "--no-constraint", "Tx", "--no-constraint", "Ts", "--no-constraint", "Sm",
                  "--out", str(out), "--no-progress"]) == 0
     text = capsys.readouterr().out
-    doc = json.loads((out / "robust.json").read_text())
-    assert [d["design"] for d in doc["designs"]] == ["baseline", "robust optimum"]
+    doc = RobustComparison.load(out / "robust.json")
+    assert doc.labels == ("baseline", "robust optimum")
+    assert (doc.samples, doc.check_samples, doc.check_seed) == (8, 1000, 2)
     assert "robust: 8 common tolerance samples, q0.95 of each objective, yield >= 0.9" in text
     assert "robust: no feasibility stage" in text  # SLSQP cannot follow the yield quantile
     pareto = (out / "pareto.csv").read_text().splitlines()[0]

@@ -5,7 +5,6 @@ so that the optimiser's command stays as it is without ``--robust``."""
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -65,22 +64,14 @@ def robust_settings_from_args(args: argparse.Namespace) -> RobustSettings | None
         raise InputError("command line", flag, exc.value, exc.problem) from None
 
 
-def _num(value: float | None) -> str:
-    return "n/a" if value is None else f"{value:.4f}"
-
-
 def robust_lines(settings: RobustSettings, path: Path) -> list[str]:
-    """What the command prints about a robust run (``robust.json`` at ``path``)."""
-    doc = json.loads(path.read_text())
-    lines = [f"robust: {settings.describe()} ({doc['executor']})"]
-    for d in doc["designs"]:
-        objs = ", ".join(f"{e} {_num(n)} -> {_num(r)}" for e, n, r in
-                         zip(d["objectives"], d["nominal_objectives"], d["robust_objectives"],
-                             strict=True))
-        lines.append(f"  {d['design']}: yield {100 * d['yield']:.1f} % (95 % CI "
-                     f"{100 * d['yield_ci_low']:.1f} .. {100 * d['yield_ci_high']:.1f} %); "
-                     f"nominal -> {d['statistic']}: {objs} deg")
-    return lines
+    """What the command prints about a robust run (``robust.json`` at ``path``, a
+    :class:`~hardpoint.optim.robust_report.RobustComparison`)."""
+    from hardpoint.optim.robust_report import RobustComparison
+
+    doc = RobustComparison.load(path)
+    return [f"robust: {settings.describe()} ({doc.executor})",
+            *comparison_lines(doc, path)]
 
 
 def comparison_lines(doc: RobustComparison, path: Path) -> list[str]:

@@ -26,7 +26,6 @@ from __future__ import annotations
 import dataclasses
 import functools
 import hashlib
-import json
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -45,7 +44,6 @@ from hardpoint.doe.tolerance import (
     PointsEvaluator,
     Statistics,
     Yield,
-    json_safe,
     meets_constraints,
     offsets_from_unit,
     percentile_band,
@@ -56,7 +54,6 @@ from hardpoint.doe.tolerance import (
 from hardpoint.errors import InputError
 from hardpoint.executor import Executor, InProcessExecutor, concatenate, run_chunked
 from hardpoint.io.documents import finite_or_none
-from hardpoint.io.files import write_text
 from hardpoint.names import POINTS, RESPONSES, variable_index
 from hardpoint.optim.constraints import ConstraintSet
 from hardpoint.optim.optimize import (
@@ -67,6 +64,8 @@ from hardpoint.optim.optimize import (
     objectives,
 )
 from hardpoint.optim.robust_report import (
+    BASELINE,
+    ROBUST_OPTIMUM,
     BuiltDesign,
     ConstraintLimit,
     RobustComparison,
@@ -81,6 +80,7 @@ BoolArray = npt.NDArray[np.bool_]
 DEFAULT_ROBUST_SAMPLES = defaults.ROBUST_SAMPLES
 DEFAULT_QUANTILE = defaults.ROBUST_QUANTILE
 DEFAULT_MIN_YIELD = defaults.ROBUST_MIN_YIELD
+DEFAULT_CHECK_SAMPLES = defaults.ROBUST_CHECK_SAMPLES
 
 
 @dataclass(frozen=True)
@@ -302,26 +302,6 @@ class RobustModel:
                         for f, o in zip(a.nominal.failure, ok, strict=True))
         return ModelOutput(a.nominal.responses, ok, failure, objectives=a.objectives, g=a.g)
 
-    def summary(self, points: npt.ArrayLike, labels: Sequence[str]) -> list[dict[str, Any]]:
-        """Per design: nominal and robust objectives, the yield with its confidence interval
-        and the share of samples that assemble (for reports: nominal vs robust designs)."""
-        a = self.assess(points)
-        rows = []
-        for i, label in enumerate(labels):
-            y = yield_of(a.passed[i], {})
-            rows.append({
-                "design": label,
-                "objectives": list(self.objective_expressions),
-                "nominal_objectives": a.nominal_objectives[i].tolist(),
-                "robust_objectives": a.objectives[i].tolist(),
-                "statistic": self.settings.statistic,
-                "yield": y.value, "yield_ci_low": y.low, "yield_ci_high": y.high,
-                "samples": self.settings.samples,
-                "assembled_share": float(a.sample_ok[i].mean()),
-                "nominal_responses": {r: float(v[i]) for r, v in a.nominal.responses.items()},
-            })
-        return rows
-
 
 def robust_optimize(corner: Corner, variables: Any, settings: RobustSettings, *,
                     constraints: ConstraintSet,
@@ -352,32 +332,15 @@ def robust_optimize(corner: Corner, variables: Any, settings: RobustSettings, *,
     return result, model
 
 
-def robust_summary_document(model: RobustModel, designs: Mapping[str, FloatArray]
-                            ) -> dict[str, Any]:
-    """The ``robust.json`` document: settings and :meth:`RobustModel.summary` of each named
-    design (e.g. ``{"baseline": ..., "nominal optimum": ..., "robust optimum": ...}``)."""
-    names = list(designs)
-    pts = np.stack([np.asarray(designs[n], dtype=np.float64) for n in names])
-    return json_safe({
-        "kind": "hardpoint-robust",
-        "settings": {"samples": model.settings.samples, "quantile": model.settings.quantile,
-                     "k_sigma": model.settings.k_sigma, "min_yield": model.settings.min_yield,
-                     "seed": model.settings.seed},
-        "describe": model.settings.describe(),
-        "constraints": [c.describe() for c in model.constraints],
-        "designs": model.summary(pts, names),
-    })
-
-
-def write_robust_summary(model: RobustModel, result: OptimizationResult, out: Path) -> Path:
-    """Write ``robust.json``: the baseline and the chosen design as built (yield, nominal
-    and robust objectives); the study report shows it beside the nominal optimum."""
-    doc = robust_summary_document(model, {"baseline": result.baseline.points,
-                                          "robust optimum": result.chosen_corner.points})
-    doc["executor"] = (model.executor or InProcessExecutor()).description
-    path = out / "robust.json"
-    write_text(path, json.dumps(doc, indent=2, allow_nan=False) + "\n")
-    return path
+def write_robust_summary(model: RobustModel, result: OptimizationResult, out: Path, *,
+                         check_samples: int = DEFAULT_CHECK_SAMPLES) -> Path:
+    """Write ``robust.json``: the baseline and the chosen design of a robust search judged
+    as built (:func:`compare_as_built`: over the search's samples and ``check_samples``
+    fresh ones, seed the search's + 1), a :class:`RobustComparison` document."""
+    doc = compare_as_built(model, {BASELINE: result.baseline.points,
+                                   ROBUST_OPTIMUM: result.chosen_corner.points},
+                           check_samples=check_samples, check_seed=model.settings.seed + 1)
+    return doc.save(out / "robust.json")
 
 
 def describe_tolerances(tolerances: Tolerances) -> str:
@@ -482,6 +445,7 @@ def compare_as_built(model: RobustModel, designs: Mapping[str, npt.ArrayLike], *
         designs=tuple(rows))
 
 
-__all__ = ["DEFAULT_MIN_YIELD", "DEFAULT_QUANTILE", "DEFAULT_ROBUST_SAMPLES", "RobustAssessment",
-           "RobustModel", "RobustSettings", "compare_as_built", "describe_tolerances",
-           "robust_optimize", "robust_summary_document"]
+__all__ = ["DEFAULT_CHECK_SAMPLES", "DEFAULT_MIN_YIELD", "DEFAULT_QUANTILE",
+           "DEFAULT_ROBUST_SAMPLES", "RobustAssessment", "RobustModel", "RobustSettings",
+           "compare_as_built", "describe_tolerances", "robust_optimize",
+           "write_robust_summary"]
