@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
+from hardpoint.io.study_file import ROBUST_STAGE
 from hardpoint.kinematics.oracle import agreement
 from hardpoint.kinematics.outline import pose_outlines
 from hardpoint.kinematics.responses import baseline_kpi_deg
@@ -593,7 +594,13 @@ def optimisation(results: StudyResults, png_dir: Path) -> report.Section:
         f1 = pareto[f1c].to_numpy(dtype=float)
         f2 = pareto[f2c].to_numpy(dtype=float)
         x_title, y_title = f"f1 = {o1.definition}", f"f2 = {o2.definition}"
-        blocks.append(report.Text(f"{opt.mode} mode: {opt.n_pareto} Pareto designs, "
+        run, label = f"{opt.mode} mode", f"{opt.mode}-mode"
+        if stage == ROBUST_STAGE:
+            label = "robust"
+            run = ("robust search (f1, f2: their statistic over the built corners; "
+                   "feasible: the yield constraint is met)")
+            x_title, y_title = f"{x_title}, as built", f"{y_title}, as built"
+        blocks.append(report.Text(f"{run}: {opt.n_pareto} Pareto designs, "
                                   f"{opt.n_pareto_feasible} feasible. {opt.decision}",
                                   "good" if opt.feasible else "bad"))
         blocks.append(report.Figure(interactive.pareto_chart(
@@ -616,7 +623,7 @@ def optimisation(results: StudyResults, png_dir: Path) -> report.Section:
                          formats={"design": "{:d}"})]))
         if (folder / "history.png").is_file():
             blocks.append(report.Image.from_file(
-                folder / "history.png", f"Convergence of the {opt.mode}-mode run: feasible "
+                folder / "history.png", f"Convergence of the {label} run: feasible "
                                         "designs, smallest violation and best objectives per "
                                         "generation"))
         if opt.surrogate_error:
