@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from hardpoint.cli.common import add_force_arg
+from hardpoint.cli.executor_args import add_executor_args, executor_from_args
 from hardpoint.defaults import FIGURE_WORKERS
 from hardpoint.errors import InputError
 from hardpoint.names import PRESETS
@@ -41,6 +42,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     p.add_argument("--figure-workers", metavar="N", type=int, default=FIGURE_WORKERS,
                    help="processes that draw the PNG figures while the stages compute "
                         f"(default {FIGURE_WORKERS}; 0: draw each where it is saved)")
+    add_executor_args(p)
     p.set_defaults(func=run)
 
 
@@ -74,6 +76,10 @@ def _show_stage(stage: Stage, done: Any, seconds: float) -> None:
         optimize.show(done, stage.options)  # type: ignore[arg-type]
     elif stage.folder == "drive":
         drive.show_wear(done)
+    elif stage.folder == "robust":
+        from hardpoint.cli.robust_args import comparison_lines
+
+        print("\n".join(comparison_lines(done.comparison, done.files[0])))
     elif stage.folder == "analyses":
         summary = done.summary
         print(f"standard analyses of {', '.join(summary.labels)}: {len(done.files)} files")
@@ -123,9 +129,10 @@ def run(args: argparse.Namespace) -> int:
         if args.figure_workers < 0:
             raise InputError("command line", "--figure-workers", args.figure_workers,
                              "must be 0 or more")
-        finished = run_study(settings, args.out, resume=args.resume, log=print,
-                             on_stage=on_stage, on_done=on_done,
-                             figure_workers=args.figure_workers)
+        with executor_from_args(args) as executor:
+            finished = run_study(settings, args.out, resume=args.resume, log=print,
+                                 on_stage=on_stage, on_done=on_done, executor=executor,
+                                 figure_workers=args.figure_workers)
     finally:
         while beat:
             beat.pop().stop()

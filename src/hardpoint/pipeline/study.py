@@ -9,7 +9,10 @@ single command (so every artefact of those commands is there):
 4. ``fit/``          second-order response surfaces on the selection (:func:`run_fit`)
 5. ``optimize/``     NSGA-II, exact mode, and/or ``optimize_surrogate/`` in surrogate mode
    on the fitted surfaces (:func:`run_optimize`); both pick the compromise and re-simulate
-   it exactly
+   it exactly. With ``[optimization] robust``, also ``optimize_robust/`` (the same search
+   with every design judged over common tolerance samples) and ``robust/``: the baseline,
+   the nominal and the robust optimum judged as built over the same fresh samples
+   (:func:`run_robust_comparison`, ``comparison.json``)
 6. ``compare/``      before/after wear work of the chosen design (:func:`run_compare`)
 7. ``drive/``        duty-weighted wear of the baseline and the chosen design over the same
    generated terrain, ``drive_wear.json`` (:func:`run_drive_wear`; the study file's
@@ -31,8 +34,9 @@ from typing import Any
 
 from hardpoint.analyses.maps import SteerGuards
 from hardpoint.errors import HardpointError
+from hardpoint.executor import Executor
 from hardpoint.io.corner_file import load as load_corner
-from hardpoint.io.study_file import StudySettings
+from hardpoint.io.study_file import ROBUST_STAGE, StudySettings
 from hardpoint.optim.constraints import (
     DEFAULT_CONSTRAINTS,
     ConstraintSet,
@@ -42,6 +46,7 @@ from hardpoint.optim.constraints import (
 )
 from hardpoint.optim.nsga2 import CHECKPOINT_NAME
 from hardpoint.optim.robust import RobustSettings
+from hardpoint.optim.robust_report import BASELINE, NOMINAL_OPTIMUM, ROBUST_OPTIMUM
 from hardpoint.pipeline.analyses import run_analyses
 from hardpoint.pipeline.drive import run_drive_wear
 from hardpoint.pipeline.fit import run_fit
@@ -51,19 +56,21 @@ from hardpoint.pipeline.options import (
     DriveWearOptions,
     FitOptions,
     OptimizeOptions,
+    RobustCompareOptions,
     SensitivityOptions,
     SpaceOptions,
     SweepOptions,
     Travel,
     WearOptions,
 )
+from hardpoint.pipeline.robust import run_robust_comparison
 from hardpoint.pipeline.sensitivity import Log, quiet, run_sensitivity
 from hardpoint.pipeline.sweep import run_sweep
 from hardpoint.pipeline.wear import run_compare, run_wear
 from hardpoint.plotting.background import FigurePool
 
 StageOptions = (SweepOptions | WearOptions | SensitivityOptions | FitOptions | OptimizeOptions
-                | DriveWearOptions | AnalysesOptions)
+                | RobustCompareOptions | DriveWearOptions | AnalysesOptions)
 
 
 @dataclass(frozen=True)
@@ -141,10 +148,10 @@ def study_stages(settings: StudySettings, out: str | Path, *,
             travel=travel)),
     ]
     variables = ",".join(s.variables) if isinstance(s.variables, tuple) else s.variables
-    for mode, name in (("exact", "optimize"), ("surrogate", "optimize_surrogate")):
-        if s.optimization_mode not in (mode, "both"):
-            continue
-        stages.append(Stage(name, f"NSGA-II, {mode} mode", OptimizeOptions(
+
+    def optimisation(mode: str, name: str, robust: RobustSettings | None = None
+                     ) -> OptimizeOptions:
+        return OptimizeOptions(
             mode=mode, variables=variables,
             selection_file=selection if variables == "selected" else None,
             space=space, threshold_pct=s.threshold_pct,
@@ -157,8 +164,18 @@ def study_stages(settings: StudySettings, out: str | Path, *,
             tolerance=Tolerance(deg=s.tolerance_deg, mm=s.tolerance_mm),
             steered=None if s.steered_rack_mm is None else SteerGuards(
                 s.steered_rack_mm, s.steered_travel_mm),
-            robust=None if s.robust is None or mode != "exact" else RobustSettings(
-                **s.robust.as_kwargs(), seed=s.seed))))
+            robust=robust)
+
+    for mode, name in (("exact", "optimize"), ("surrogate", "optimize_surrogate")):
+        if s.optimization_mode in (mode, "both"):
+            stages.append(Stage(name, f"NSGA-II, {mode} mode", optimisation(mode, name)))
+    if s.robust is not None:
+        robust = RobustSettings(**s.robust.as_kwargs(), seed=s.seed)
+        stages.append(Stage(ROBUST_STAGE, "NSGA-II, robust (exact mode)",
+                            optimisation("exact", ROBUST_STAGE, robust)))
+        stages.append(Stage("robust", "nominal vs robust, as built",
+                            RobustCompareOptions(robust, study_constraints(s), s.objectives,
+                                                 travel, s.robust.check_samples)))
     stages.append(Stage("compare", "before/after wear work", wear))
     if s.drive.enabled:
         stages.append(Stage("drive", "duty-weighted wear",
@@ -169,7 +186,8 @@ def study_stages(settings: StudySettings, out: str | Path, *,
     return tuple(stages)
 
 
-def _run_stage(stage: Stage, settings: StudySettings, out: Path, log: Log) -> Any:
+def _run_stage(stage: Stage, settings: StudySettings, out: Path, log: Log,
+               executor: Executor | None) -> Any:
     corner = settings.corner()
     folder = out / stage.folder
     o = stage.options
@@ -179,7 +197,12 @@ def _run_stage(stage: Stage, settings: StudySettings, out: Path, log: Log) -> An
         return run_compare(corner, other, o, folder)
     if isinstance(o, DriveWearOptions):
         chosen = load_corner(out / settings.chosen_stage / "chosen.toml")
-        return run_drive_wear(corner, chosen, o, folder)
+        return run_drive_wear(corner, chosen, o, folder, executor=executor)
+    if isinstance(o, RobustCompareOptions):
+        designs = {BASELINE: corner,
+                   NOMINAL_OPTIMUM: load_corner(out / settings.chosen_stage / "chosen.toml"),
+                   ROBUST_OPTIMUM: load_corner(out / ROBUST_STAGE / "chosen.toml")}
+        return run_robust_comparison(corner, designs, o, folder, executor=executor)
     if isinstance(o, AnalysesOptions):
         chosen = load_corner(out / settings.chosen_stage / "chosen.toml")
         return run_analyses(corner, chosen, o, folder)
@@ -188,16 +211,17 @@ def _run_stage(stage: Stage, settings: StudySettings, out: Path, log: Log) -> An
     if isinstance(o, WearOptions):
         return run_wear(corner, o, folder)
     if isinstance(o, SensitivityOptions):
-        return run_sensitivity(corner, o, folder)
+        return run_sensitivity(corner, o, folder, executor=executor)
     if isinstance(o, FitOptions):
-        return run_fit(corner, o, folder, log=log)
-    return run_optimize(corner, o, folder, log=log)
+        return run_fit(corner, o, folder, log=log, executor=executor)
+    return run_optimize(corner, o, folder, log=log, executor=executor)
 
 
 def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
               log: Log = quiet,
               on_stage: Callable[[int, int, Stage], None] | None = None,
               on_done: Callable[[int, int, Stage, Any, float], None] | None = None,
+              executor: Executor | None = None,
               figure_workers: int = 0) -> StudyRun:
     """Run every stage of the study into ``out`` and write ``out/report.html``.
 
@@ -213,6 +237,10 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
     on_stage, on_done : callable, optional
         Called before each stage with ``(k, n, stage)`` and after it with
         ``(k, n, stage, outcome, seconds)`` (``n`` counts the report as the last stage).
+    executor : Executor, optional
+        Where the batches run: the sensitivity runs, the response-surface samples, the
+        robust search's populations and the comparison, the drive's seeds (default: here;
+        the numbers are the same on any executor).
     figure_workers : int
         Processes that draw and write the PNG figures while the stages compute
         (:class:`~hardpoint.plotting.background.FigurePool`; the same files); 0 (the
@@ -230,15 +258,16 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
     folder.mkdir(parents=True, exist_ok=True)
     stages = study_stages(settings, folder, resume=resume)
     if figure_workers == 0:
-        return _run_stages(settings, folder, stages, log, on_stage, on_done)
+        return _run_stages(settings, folder, stages, log, on_stage, on_done, executor)
     with FigurePool(figure_workers) as pool:
-        run = _run_stages(settings, folder, stages, log, on_stage, on_done)
+        run = _run_stages(settings, folder, stages, log, on_stage, on_done, executor)
     return dataclasses.replace(run, figures=pool.figures, figure_cpu_s=pool.worker_cpu_s)
 
 
 def _run_stages(settings: StudySettings, folder: Path, stages: Sequence[Stage], log: Log,
                 on_stage: Callable[[int, int, Stage], None] | None,
-                on_done: Callable[[int, int, Stage, Any, float], None] | None) -> StudyRun:
+                on_done: Callable[[int, int, Stage, Any, float], None] | None,
+                executor: Executor | None) -> StudyRun:
     from hardpoint.report.study_report import write_report
 
     n = len(stages) + 1
@@ -250,7 +279,7 @@ def _run_stages(settings: StudySettings, folder: Path, stages: Sequence[Stage], 
             on_stage(k, n, stage)
         t0 = time.perf_counter()
         try:
-            runs[stage.folder] = _run_stage(stage, settings, folder, log)
+            runs[stage.folder] = _run_stage(stage, settings, folder, log, executor)
         except HardpointError as exc:
             raise HardpointError(f"stage {k}/{n} ({stage.title}): {exc}") from exc
         times.append((stage.title, time.perf_counter() - t0))
