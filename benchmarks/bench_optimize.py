@@ -1,26 +1,32 @@
-"""NSGA-II hardpoint optimisation: the default exact run on the lunar-rover preset.
+"""NSGA-II hardpoint optimisation: the exact run of ``optimize()`` on the lunar-rover preset.
 
 Run:  python benchmarks/bench_optimize.py [--variables selected|all|published|LIST]
                                           [--pop 100] [--gen 200] [--seed 1] [--travel 241]
 
-As ``hardpoint optimize --preset lunar-rover`` does by default: the DOE selection of the
-variables (two-level main effects of the 24 coordinates, share > 5 % for camber or toe;
-timed separately), then NSGA-II in exact mode (every individual through the batch
-kinematics at ``--travel`` points over +/-120 mm, the whole population in one call per
-generation), the exact re-simulation of the Pareto set and the compromise decision
+The variables: ``selected`` is the paper's screen (two-level main effects of the 24
+coordinates, share > 5 % for camber or toe; timed separately; ``hardpoint optimize`` screens
+by every response its objectives and constraints use, and may add variables, so it
+optimises a wider set). Then ``optimize()`` with its defaults, in exact mode: the
+feasibility stage (SLSQP from several starts), the local polish of the starting designs,
+``RESTARTS`` independent NSGA-II runs of ``--pop`` x ``--gen`` (every individual through
+the fused kernel at ``--travel`` points over +/-120 mm, the whole population in one call
+per generation), the exact re-simulation of the Pareto set and the compromise decision
 (weights 1, 1.5). The numba compilation (or cache load) and the import of scipy's
-optimiser and sampler (the feasibility stage's; about 1 s, once per process) run before
-the timing.
+optimiser and sampler (the feasibility stage's; about 0.5-1 s, once per process) run
+before the timing.
 
-The run is broken down into the time spent in the exact model (one fused-kernel call per
-generation for the whole population) and everything else (pymoo's NSGA-II and the
-objective/constraint glue); pymoo's own cost per generation is also measured alone, with
-a free objective function of the same shape (same population, variables, objectives and
-constraints). The last line is ``seconds=<float> camber_change_reduction_pct=<float>
-toe_change_reduction_pct=<float> feasible=<bool> variables=<int> selection_seconds=<float>
-model_seconds=<float> pymoo_ms_per_generation=<float> peak_rss_mb=<float>`` with the
-reductions ``100 (1 - after / before)`` of f1 = Cx - Cs and f2 = Tx - Ts of the chosen design
-(the least-violating one when ``feasible=False``).
+The run is broken down into the time spent in the exact model and everything else
+(pymoo's NSGA-II, SLSQP and the objective/constraint glue); each NSGA-II run is timed on
+its own (from its first generation's callback to its last, plus one mean generation for
+the initial population); pymoo's own cost per generation is also measured alone, with a
+free objective function of the same shape (same population, variables, objectives and
+constraints). The last line is ``seconds=<float> seconds_per_run=<float>
+camber_change_reduction_pct=<float> toe_change_reduction_pct=<float> feasible=<bool>
+variables=<int> selection_seconds=<float> model_seconds=<float>
+pymoo_ms_per_generation=<float> peak_rss_mb=<float>`` with ``seconds`` the whole
+``optimize()`` call, ``seconds_per_run`` the mean NSGA-II run of ``--pop`` x ``--gen``,
+and the reductions ``100 (1 - after / before)`` of f1 = Cx - Cs and f2 = Tx - Ts of the
+chosen design (the least-violating one when ``feasible=False``).
 """
 
 from __future__ import annotations
@@ -37,7 +43,7 @@ from hardpoint.doe.sensitivity import doe_main_effects, select
 from hardpoint.io.corner_file import load_preset
 from hardpoint.kinematics.responses import evaluate_points
 from hardpoint.optim.constraints import DEFAULT_CONSTRAINTS
-from hardpoint.optim.nsga2 import NSGA2Settings, minimize_nsga2
+from hardpoint.optim.nsga2 import GenerationRecord, NSGA2Settings, minimize_nsga2
 from hardpoint.optim.optimize import ExactModel, ModelOutput, optimize, resolve_variables
 
 
@@ -106,11 +112,19 @@ def main() -> None:
         space = DesignSpace.from_corner(corner, resolve_variables(args.variables))
     selection_s = time.perf_counter() - t0
 
+    stamps: list[tuple[int, float]] = []  # (generation within the study, time)
+
+    def on_generation(record: GenerationRecord) -> None:
+        stamps.append((record.n_gen, time.perf_counter()))
+
     t0, c0 = time.perf_counter(), time.process_time()
     result = optimize(corner, space, travel_mm=travel, exact_model=model,
                       nsga2=NSGA2Settings(population=args.pop, generations=args.gen,
-                                          seed=args.seed, handle_interrupt=False))
+                                          seed=args.seed, handle_interrupt=False,
+                                          on_generation=on_generation))
     seconds = time.perf_counter() - t0
+    runs = [stamps[k:k + args.gen] for k in range(0, len(stamps), args.gen)]
+    run_s = [(r[-1][1] - r[0][1]) * len(r) / max(len(r) - 1, 1) for r in runs if r]
     cpu_s = time.process_time() - c0
     pymoo_s, pymoo_cpu_s = pymoo_alone(space.n_variables, 2, DEFAULT_CONSTRAINTS.n_g + 1, args.pop,
                           args.gen, args.seed)
@@ -132,13 +146,17 @@ def main() -> None:
     print(f"  pymoo alone (free function of the same shape): {1e3 * pymoo_s:.1f} ms per "
           f"generation at population {args.pop} (cpu {1e3 * pymoo_cpu_s:.1f} ms); peak memory "
           f"(max RSS) {peak_mb:.0f} MB")
+    print(f"  NSGA-II runs: {len(run_s)} x {args.gen} generations in "
+          f"{', '.join(f'{t:.2f}' for t in run_s)} s; feasibility stage, polish, "
+          f"re-simulation and decision the other {seconds - sum(run_s):.2f} s")
     print(result.message)
     print(f"f1 = Cx - Cs: {before[0]:.4f} -> {after[0]:.12f} deg; "
           f"f2 = Tx - Ts: {before[1]:.4f} -> {after[1]:.12f} deg")
     for row in result.constraint_report():
         flag = "ok" if row["satisfied"] else "VIOLATED"
         print(f"  {row['name']:<6} {row['value']:>10.4f} {row['unit']:<4} {flag}")
-    print(f"seconds={seconds:.3f} camber_change_reduction_pct={reduction[0]:.2f} "
+    print(f"seconds={seconds:.3f} seconds_per_run={sum(run_s) / max(len(run_s), 1):.3f} "
+          f"camber_change_reduction_pct={reduction[0]:.2f} "
           f"toe_change_reduction_pct={reduction[1]:.2f} feasible={result.any_feasible} "
           f"variables={space.n_variables} selection_seconds={selection_s:.3f} "
           f"model_seconds={model.seconds:.3f} pymoo_ms_per_generation={1e3 * pymoo_s:.2f} "
