@@ -133,3 +133,24 @@ def test_optimize_writes_chosen_sub_beside_chosen_toml(tmp_path: Path) -> None:
     assert code == 0 and str(out / "chosen.sub") in printed
     assert np.array_equal(read_corner(out / "chosen.sub").points,
                           load(out / "chosen.toml").points)
+
+
+def test_import_and_export_refuse_to_overwrite_a_file_without_force(tmp_path: Path) -> None:
+    sub = tmp_path / "box.sub"
+    sub.write_text(box_text())
+    out = tmp_path / "box.toml"
+    out.write_text("# somebody's corner file\n")
+    code, _, err = run("import", str(sub))
+    assert code == 2
+    assert "--to" in err and str(out) in err and "file exists" in err and "--force" in err
+    assert out.read_text() == "# somebody's corner file\n"
+    assert run("import", str(sub), "--force")[0] == 0
+    assert np.array_equal(load(out).points, box_points())
+
+    csv = tmp_path / "rover.csv"
+    csv.write_text("keep me\n")
+    code, _, err = run("export", "--preset", "lunar-rover", "--to", str(csv))
+    assert code == 2 and str(csv) in err and "file exists" in err
+    assert csv.read_text() == "keep me\n"
+    assert run("export", "--preset", "lunar-rover", "--to", str(csv), "--force")[0] == 0
+    assert "lca_outer" in csv.read_text()

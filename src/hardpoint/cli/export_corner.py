@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from hardpoint.cli.common import add_corner_args, corner_from_args
+from hardpoint.cli.common import add_corner_args, add_force_arg, corner_from_args
 from hardpoint.names import CORNER_FORMATS
 
 
@@ -23,6 +23,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                    help="file to write; format from its extension or --format")
     p.add_argument("--format", dest="out_format", choices=tuple(CORNER_FORMATS),
                    help="format of OUT (default: from its extension)")
+    add_force_arg(p)
     p.set_defaults(func=run)
 
 

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from hardpoint.cli.common import add_corner_format_args, read_corner_arg
+from hardpoint.cli.common import add_corner_format_args, add_force_arg, read_corner_arg
 from hardpoint.errors import InputError
 from hardpoint.names import MM_PER_UNIT, POINTS, PRESETS
 
@@ -34,6 +34,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                         help="corner file whose wheel, vehicle and tyre data fill what FILE lacks")
     source.add_argument("--preset", metavar="NAME",
                         help=f"take the missing data from a built-in corner: {', '.join(PRESETS)}")
+    add_force_arg(p)
     p.set_defaults(func=run)
 
 
@@ -53,15 +54,23 @@ def print_points(corner: Corner) -> None:
         print(f"  {name:<{width}}  {x:12.3f} {y:12.3f} {z:12.3f}")
 
 
+def output_path(args: argparse.Namespace) -> Path:
+    """The file ``hardpoint import`` writes (``--to``, or FILE with ``.toml``); never the
+    file being imported."""
+    path = Path(args.file)
+    out: Path = args.to if args.to is not None else path.with_suffix(".toml")
+    if out.resolve() == path.resolve():
+        raise InputError("command line", "--to", str(out),
+                         "would overwrite the file being imported: give another --to")
+    return out
+
+
 def run(args: argparse.Namespace) -> int:
     from hardpoint.io import FORMAT_DESCRIPTIONS, format_of, write_corner
 
     path = Path(args.file)
     fmt = format_of(path, args.corner_format)
-    out: Path = args.to if args.to is not None else path.with_suffix(".toml")
-    if out.resolve() == path.resolve():
-        raise InputError("command line", "--to", str(out),
-                         "would overwrite the file being imported: give another --to")
+    out = output_path(args)
     corner = read_corner_arg(path, args, defaults=_defaults(args))
     print(f"{path}: {FORMAT_DESCRIPTIONS[fmt]}, corner {corner.name!r}")
     print_points(corner)

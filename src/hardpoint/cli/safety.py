@@ -31,9 +31,15 @@ def output_folder(args: argparse.Namespace) -> Path | None:
 
 
 def output_file(args: argparse.Namespace) -> Path | None:
-    """The single file a command writes (``presets --export``, ``study --init``)."""
+    """The single file a command writes (``presets --export``, ``study --init``,
+    ``import``, ``export``)."""
     if args.command == "presets" and getattr(args, "export", None) is not None:
         return args.to if args.to is not None else Path(f"{args.export}.toml")
+    if args.command == "import":
+        module = importlib.import_module("hardpoint.cli.import_corner")
+        return Path(module.output_path(args))
+    if args.command == "export":
+        return Path(args.to)
     if args.command == "study" and getattr(args, "init", None) is not None:
         return Path(args.init)
     return None
@@ -104,7 +110,7 @@ def run_command(args: argparse.Namespace, argv: Sequence[str]) -> int:
     """
     target = output_file(args)
     if target is not None:
-        prepare_output_file(target, "--to" if args.command == "presets" else "--init",
+        prepare_output_file(target, "--init" if args.command == "study" else "--to",
                             force=bool(getattr(args, "force", False)))
         return int(args.func(args))
     check_input_files(args)
