@@ -162,3 +162,21 @@ def test_the_study_command_refuses_a_negative_number_of_figure_workers(
     err = capsys.readouterr().err
     assert "--figure-workers" in err and "-1" in err and "must be 0 or more" in err
     assert not (tmp_path / "o" / "sweep").exists()
+
+
+def _unpicklable_figure(title: str) -> Figure:
+    fig = _line_figure(title)
+    fig.hardpoint_note = lambda: None  # a lambda cannot be pickled
+    return fig
+
+
+def test_a_figure_that_cannot_be_pickled_is_drawn_by_the_caller(tmp_path: Path) -> None:
+    save(_line_figure("unpicklable"), tmp_path / "expected.png")
+    with background.FigurePool(1) as pool:
+        save(_unpicklable_figure("unpicklable"), tmp_path / "figure.png")
+        assert not pool.pending(tmp_path / "figure.png")  # already written, here
+        draw_and_save(tmp_path / "drawing.png", lambda t: _line_figure(t), "unpicklable")
+        assert not pool.pending(tmp_path / "drawing.png")
+    expected = (tmp_path / "expected.png").read_bytes()
+    assert (tmp_path / "figure.png").read_bytes() == expected
+    assert (tmp_path / "drawing.png").read_bytes() == expected

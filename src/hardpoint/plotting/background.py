@@ -92,6 +92,17 @@ def _save(data: bytes, path: str | os.PathLike[str], dpi: int
     return [(str(w.message), w.category) for w in caught], time.process_time() - t0
 
 
+def _finish_here(fig: Figure | tuple[Callable[..., Figure], tuple[Any, ...], dict[str, Any]],
+                 path: str | os.PathLike[str], dpi: int) -> None:
+    from hardpoint.plotting import save_now
+
+    if isinstance(fig, Figure):
+        save_now(fig, path, dpi)
+    else:
+        draw, args, kwargs = fig
+        save_now(draw(*args, **kwargs), path, dpi)
+
+
 @dataclass
 class _Job:
     data: bytes
@@ -163,7 +174,12 @@ class FigurePool:
         ``fig`` is a Figure, or ``(draw, args, kwargs)``: the worker then also builds it,
         ``draw(*args, **kwargs)`` (a module-level function and picklable arguments).
         """
-        data = pickle.dumps(fig, pickle.HIGHEST_PROTOCOL)
+        try:
+            data = pickle.dumps(fig, pickle.HIGHEST_PROTOCOL)
+        except (pickle.PicklingError, TypeError, AttributeError):
+            # a figure (or drawing) that cannot travel to a worker is drawn here, now
+            _finish_here(fig, path, dpi)
+            return
         key = Path(path).resolve()
         previous = self._jobs.pop(key, None)
         if previous is not None:  # keep the order of writes to one file
