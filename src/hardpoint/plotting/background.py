@@ -67,9 +67,12 @@ def _init_worker(nice: int) -> None:
             pass
 
 
-def _figure(data: bytes) -> Figure:
-    """A pickled Figure, or a pickled ``(draw, args, kwargs)`` drawn now."""
-    job = pickle.loads(data)
+Drawing = Figure | tuple[Callable[..., Figure], tuple[Any, ...], dict[str, Any]]
+"""A finished Figure, or ``(draw, args, kwargs)`` to build it with."""
+
+
+def _figure(job: Drawing) -> Figure:
+    """The Figure itself, or ``draw(*args, **kwargs)`` built now."""
     if isinstance(job, Figure):
         return job
     draw, args, kwargs = job
@@ -88,19 +91,8 @@ def _save(data: bytes, path: str | os.PathLike[str], dpi: int
     t0 = time.process_time()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        save_now(_figure(data), path, dpi)
+        save_now(_figure(pickle.loads(data)), path, dpi)
     return [(str(w.message), w.category) for w in caught], time.process_time() - t0
-
-
-def _finish_here(fig: Figure | tuple[Callable[..., Figure], tuple[Any, ...], dict[str, Any]],
-                 path: str | os.PathLike[str], dpi: int) -> None:
-    from hardpoint.plotting import save_now
-
-    if isinstance(fig, Figure):
-        save_now(fig, path, dpi)
-    else:
-        draw, args, kwargs = fig
-        save_now(draw(*args, **kwargs), path, dpi)
 
 
 @dataclass
@@ -166,9 +158,7 @@ class FigurePool:
                 self._executor.shutdown(wait=True, cancel_futures=kind is not None)
                 self._executor = None
 
-    def submit(self, fig: Figure | tuple[Callable[..., Figure], tuple[Any, ...],
-                                         dict[str, Any]],
-               path: str | os.PathLike[str], dpi: int) -> None:
+    def submit(self, fig: Drawing, path: str | os.PathLike[str], dpi: int) -> None:
         """Queue ``fig`` to be written to ``path`` (a later figure for the same path wins).
 
         ``fig`` is a Figure, or ``(draw, args, kwargs)``: the worker then also builds it,
@@ -178,7 +168,9 @@ class FigurePool:
             data = pickle.dumps(fig, pickle.HIGHEST_PROTOCOL)
         except (pickle.PicklingError, TypeError, AttributeError):
             # a figure (or drawing) that cannot travel to a worker is drawn here, now
-            _finish_here(fig, path, dpi)
+            from hardpoint.plotting import save_now
+
+            save_now(_figure(fig), path, dpi)
             return
         key = Path(path).resolve()
         previous = self._jobs.pop(key, None)
