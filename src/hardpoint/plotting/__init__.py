@@ -28,11 +28,7 @@ def save(fig: Figure, path: str | os.PathLike[str], dpi: int = 120) -> None:
     """
     from hardpoint.plotting import background
 
-    pool = background.active()
-    if pool is None:
-        save_now(fig, path, dpi)
-    else:
-        pool.submit(fig, path, dpi)
+    background.write(fig, path, dpi)
 
 
 def draw_and_save(path: str | os.PathLike[str], draw: Callable[..., Figure], *args: Any,
@@ -45,11 +41,7 @@ def draw_and_save(path: str | os.PathLike[str], draw: Callable[..., Figure], *ar
     """
     from hardpoint.plotting import background
 
-    pool = background.active()
-    if pool is None:
-        save_now(draw(*args, **kwargs), path, dpi)
-    else:
-        pool.submit((draw, args, kwargs), path, dpi)
+    background.write((draw, args, kwargs), path, dpi)
 
 
 def save_now(fig: Figure, path: str | os.PathLike[str], dpi: int = 120) -> None:

@@ -36,6 +36,9 @@ from matplotlib.figure import Figure
 
 from hardpoint.errors import HardpointError
 
+Drawing = Figure | tuple[Callable[..., Figure], tuple[Any, ...], dict[str, Any]]
+"""A finished Figure, or ``(draw, args, kwargs)`` to build it with."""
+
 _ACTIVE: list[FigurePool] = []
 
 
@@ -57,6 +60,22 @@ def wait() -> None:
         pool.wait()
 
 
+def write(job: Drawing, path: str | os.PathLike[str], dpi: int) -> None:
+    """Write a Figure, or ``(draw, args, kwargs)``, to ``path``: through the open pool, or
+    here and now when there is none."""
+    pool = active()
+    if pool is None:
+        _save_here(job, path, dpi)
+    else:
+        pool.submit(job, path, dpi)
+
+
+def _save_here(job: Drawing, path: str | os.PathLike[str], dpi: int) -> None:
+    from hardpoint.plotting import save_now
+
+    save_now(_figure(job), path, dpi)
+
+
 def _init_worker(nice: int) -> None:
     # Ctrl-C is for the caller, which decides; its figures so far are still written
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -65,10 +84,6 @@ def _init_worker(nice: int) -> None:
             os.nice(nice)
         except OSError:  # not allowed here: draw at the normal priority
             pass
-
-
-Drawing = Figure | tuple[Callable[..., Figure], tuple[Any, ...], dict[str, Any]]
-"""A finished Figure, or ``(draw, args, kwargs)`` to build it with."""
 
 
 def _figure(job: Drawing) -> Figure:
@@ -85,13 +100,12 @@ def _figure(job: Drawing) -> Figure:
 
 def _save(data: bytes, path: str | os.PathLike[str], dpi: int
           ) -> tuple[list[tuple[str, type[Warning]]], float]:
-    """Draw and save one figure; its warnings and CPU seconds (worker or caller side)."""
-    from hardpoint.plotting import save_now
-
+    """Draw and save one pickled figure; its warnings and CPU seconds (worker or caller
+    side)."""
     t0 = time.process_time()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        save_now(_figure(pickle.loads(data)), path, dpi)
+        _save_here(pickle.loads(data), path, dpi)
     return [(str(w.message), w.category) for w in caught], time.process_time() - t0
 
 
@@ -168,9 +182,7 @@ class FigurePool:
             data = pickle.dumps(fig, pickle.HIGHEST_PROTOCOL)
         except (pickle.PicklingError, TypeError, AttributeError):
             # a figure (or drawing) that cannot travel to a worker is drawn here, now
-            from hardpoint.plotting import save_now
-
-            save_now(_figure(fig), path, dpi)
+            _save_here(fig, path, dpi)
             return
         key = Path(path).resolve()
         previous = self._jobs.pop(key, None)

@@ -79,28 +79,23 @@ class Figure:
 
 @dataclass(frozen=True)
 class Image:
-    """A PNG embedded as base64 data (stays self-contained).
+    """A PNG file embedded as base64 data (the report stays self-contained).
 
-    ``png`` holds the bytes, or ``path`` names the file; the file is read when the report is
-    rendered, so that a figure still being written in the background can be referred to.
+    The file is read when the report is rendered, so that a figure still being written in
+    the background can be referred to.
     """
 
-    png: bytes | None
+    path: Path
     caption: str
-    path: Path | None = None
     kind: str = field(default="image", init=False)
 
     @classmethod
     def from_file(cls, path: str | os.PathLike[str], caption: str) -> Image:
-        return cls(None, caption, Path(path))
+        return cls(Path(path), caption)
 
     @property
     def data_uri(self) -> str:
-        png = self.png
-        if png is None:
-            if self.path is None:
-                raise ValueError("an Image needs its PNG bytes or a path")
-            png = self.path.read_bytes()
+        png = self.path.read_bytes()
         return "data:image/png;base64," + base64.b64encode(png).decode("ascii")
 
 
