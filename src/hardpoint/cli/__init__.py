@@ -17,6 +17,7 @@ import warnings
 from collections.abc import Sequence
 
 from hardpoint import __version__
+from hardpoint.blas import one_blas_thread
 from hardpoint.errors import DeprecatedSpellingWarning, HardpointError, KinematicsError
 
 COMMANDS: tuple[str, ...] = ("study", "presets", "sweep", "wear", "sensitivity", "fit",
@@ -79,7 +80,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         parser = build_parser()
         args = parser.parse_args(_join_negative_values(words))
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), one_blas_thread():  # see hardpoint.blas
             warnings.simplefilter("default")  # each warning once, as a note
             warnings.showwarning = _one_line_warning
             status = safety.run_command(args, words)

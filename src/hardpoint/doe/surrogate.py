@@ -38,6 +38,7 @@ import pandas as pd
 from scipy.stats import qmc
 
 from hardpoint import defaults
+from hardpoint.blas import one_blas_thread
 from hardpoint.errors import InputError
 
 FloatArray = npt.NDArray[np.float64]
@@ -195,6 +196,7 @@ class ResponseSurface:
                              "call fit(X, y) first")
 
     # -- verbs --------------------------------------------------------------------------------
+    @one_blas_thread()  # the coefficients must not depend on the core count
     def fit(self, X: npt.ArrayLike, y: npt.ArrayLike) -> ResponseSurface:
         """Fit the surface to ``X`` (n, k) and ``y`` (n,); return ``self``.
 

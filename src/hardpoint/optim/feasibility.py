@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.blas import one_blas_thread
 from hardpoint.doe.design_variables import DesignSpace
 from hardpoint.errors import InputError
 from hardpoint.names import DESIGN_VARIABLES
@@ -187,6 +188,7 @@ def _solve_from(model: _Counted, u0: FloatArray, max_iter: int) -> tuple[FloatAr
     return best_u, best
 
 
+@one_blas_thread()
 def find_feasible(
     g: GFunction,
     xl: npt.ArrayLike,
@@ -270,6 +272,7 @@ FGFunction = Callable[[FloatArray], tuple[FloatArray, FloatArray]]
 """``X (n, n_var) -> (F (n, n_obj), G (n, n_g))``; NaN for a design that cannot assemble."""
 
 
+@one_blas_thread()
 def improve(
     fg: FGFunction,
     x0: npt.ArrayLike,

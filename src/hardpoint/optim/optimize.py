@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.blas import one_blas_thread
 from hardpoint.corner import Corner
 from hardpoint.defaults import FEASIBILITY_STARTS, OBJECTIVES, RESTARTS, WEIGHTS
 from hardpoint.doe.design_variables import DEFAULT_HALF_RANGE_MM, DesignSpace
@@ -711,6 +712,7 @@ def _extend(space: DesignSpace, steps: Sequence[NextStep]) -> DesignSpace | None
     return None
 
 
+@one_blas_thread()
 def optimize(
     corner: Corner,
     variables: str | Sequence[str] | DesignSpace,

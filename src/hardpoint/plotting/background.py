@@ -34,6 +34,7 @@ from typing import Any
 
 from matplotlib.figure import Figure
 
+from hardpoint.blas import use_one_blas_thread
 from hardpoint.errors import HardpointError
 
 Drawing = Figure | tuple[Callable[..., Figure], tuple[Any, ...], dict[str, Any]]
@@ -79,6 +80,7 @@ def _save_here(job: Drawing, path: str | os.PathLike[str], dpi: int) -> None:
 def _init_worker(nice: int) -> None:
     # Ctrl-C is for the caller, which decides; its figures so far are still written
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    use_one_blas_thread()  # idle BLAS threads would spin on the cores the caller needs
     if nice and hasattr(os, "nice"):
         try:
             os.nice(nice)
