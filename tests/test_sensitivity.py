@@ -288,3 +288,21 @@ def test_bad_selection_file_names_file_and_key(tmp_path, text, key):
 def test_empty_selection_cannot_make_a_space():
     with pytest.raises(InputError, match="lower the threshold"):
         Selection(()).design_space(CORNER)
+
+
+def test_share_chart_says_what_its_colours_mean():
+    from hardpoint.plotting.sensitivity import share_bar_chart
+
+    result = doe_main_effects(SPACE, synthetic)
+    sel = select(result, 5.0)
+    fig = share_bar_chart(result, "Cs", threshold_pct=5.0, selected=sel.variables)
+    ax = fig.axes[0]
+    bars = {label.get_text().split(" ")[0]: patch.get_facecolor()
+            for label, patch in zip(ax.get_yticklabels(), ax.patches, strict=True)}
+    kept = {n for n, c in bars.items() if c == bars[sel.variables[0]]}
+    assert kept == set(sel.variables)  # one colour for the kept, another for the rest
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend == ["kept by the screen (by any of its responses)", "not kept",
+                      "threshold 5 %"]
+    plain = share_bar_chart(result, "Cs")  # nothing kept, no threshold: no legend
+    assert plain.axes[0].get_legend() is None

@@ -51,9 +51,14 @@ def share_bar_chart(result: SensitivityResult, response: str, *,
     ax.set_yticks(np.arange(len(names)), [_label(n) for n in names], fontsize=8)
     for y, s in enumerate(shares):
         ax.text(s, y, f" {s:.1f}", va="center", fontsize=7)
+    if chosen:  # say what the two colours mean
+        ax.plot([], [], ls="", marker="s", color="tab:blue",
+                label="kept by the screen (by any of its responses)")
+        ax.plot([], [], ls="", marker="s", color="tab:gray", label="not kept")
     if threshold_pct is not None:
         ax.axvline(threshold_pct, color="tab:red", lw=1.0, ls="--",
                    label=f"threshold {threshold_pct:g} %")
+    if chosen or threshold_pct is not None:
         ax.legend(loc="lower right", fontsize=8)
     ax.set_xlim(0.0, max(float(shares.max(initial=0.0)) * 1.15, 1.0))
     ax.set_xlabel(f"share of total effect, % (from {SHARE_INDEX[result.method]})")
