@@ -25,6 +25,11 @@ from contextlib import contextmanager
 def one_blas_thread() -> Iterator[None]:
     """Run the block (or, as a decorator, the function) with every BLAS library of this
     process limited to one thread; the previous limits come back on exit, also on an error.
+
+    The limit is the process's, not the calling thread's: of two blocks entered from two
+    threads at once, the first to end restores the earlier limits for the rest of the
+    other. hardpoint enters it from one thread (the searches and fits run in the caller's
+    thread; executor workers only evaluate designs).
     """
     from threadpoolctl import threadpool_limits
 
