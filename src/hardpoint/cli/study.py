@@ -141,11 +141,23 @@ def run(args: argparse.Namespace) -> int:
         print(f"  {title:<28} {seconds:7.1f} s")
     print(f"  {'total':<28} {finished.elapsed_s:7.1f} s")
     if finished.figures:
-        print(f"  ({finished.figures} PNG figures drawn by {args.figure_workers} background "
-              f"processes meanwhile, {finished.figure_cpu_s:.1f} s of CPU time)")
+        print(f"  ({figures_line(finished.figures, args.figure_workers, finished.figure_cpu_s)})")
     from hardpoint.report.study_report import outcome_lines
 
     console.rule("[bold]outcome")
     for line in outcome_lines(settings, Path(args.out), finished.report):
         print(line)
     return 0
+
+
+def figures_line(figures: int, workers: int, cpu_s: float) -> str:
+    """What the background figure processes did, for the stage table.
+
+    >>> figures_line(51, 1, 13.24)
+    '51 PNG figures drawn by 1 background process meanwhile, 13.2 s of CPU time'
+    >>> figures_line(51, 2, 14.5)
+    '51 PNG figures drawn by 2 background processes meanwhile, 14.5 s of CPU time'
+    """
+    processes = "process" if workers == 1 else "processes"
+    return (f"{figures} PNG figures drawn by {workers} background {processes} meanwhile, "
+            f"{cpu_s:.1f} s of CPU time")
