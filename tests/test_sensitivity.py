@@ -306,3 +306,6 @@ def test_share_chart_says_what_its_colours_mean():
                       "threshold 5 %"]
     plain = share_bar_chart(result, "Cs")  # nothing kept, no threshold: no legend
     assert plain.axes[0].get_legend() is None
+    every = share_bar_chart(result, "Cs", selected=result.names)  # no grey bar to explain
+    assert [t.get_text() for t in every.axes[0].get_legend().get_texts()] == [
+        "kept by the screen (by any of its responses)"]

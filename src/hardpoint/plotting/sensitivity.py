@@ -51,10 +51,11 @@ def share_bar_chart(result: SensitivityResult, response: str, *,
     ax.set_yticks(np.arange(len(names)), [_label(n) for n in names], fontsize=8)
     for y, s in enumerate(shares):
         ax.text(s, y, f" {s:.1f}", va="center", fontsize=7)
-    if chosen:  # say what the two colours mean
-        ax.plot([], [], ls="", marker="s", color="tab:blue",
-                label="kept by the screen (by any of its responses)")
-        ax.plot([], [], ls="", marker="s", color="tab:gray", label="not kept")
+    if chosen:  # say what the colours drawn mean
+        for colour, label in (("tab:blue", "kept by the screen (by any of its responses)"),
+                              ("tab:gray", "not kept")):
+            if colour in colours:
+                ax.plot([], [], ls="", marker="s", color=colour, label=label)
     if threshold_pct is not None:
         ax.axvline(threshold_pct, color="tab:red", lw=1.0, ls="--",
                    label=f"threshold {threshold_pct:g} %")
