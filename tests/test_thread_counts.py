@@ -64,3 +64,16 @@ def test_one_blas_thread_sets_and_restores_the_limit() -> None:
     with pytest.raises(RuntimeError), one_blas_thread():
         raise RuntimeError("restored on an error too")
     assert blas_threads() == before
+
+
+def test_the_cli_limit_leaves_scipy_unimported() -> None:
+    src = Path(__file__).resolve().parents[1] / "src"
+    code = ("import sys\nfrom hardpoint.blas import one_blas_thread\n"
+            "with one_blas_thread(load_scipy=False):\n    pass\n"
+            "print('scipy' in sys.modules)\n")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(src),
+                                                        os.environ.get("PYTHONPATH", "")]))
+    done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                          text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.strip() == "False"

@@ -22,9 +22,13 @@ from contextlib import contextmanager
 
 
 @contextmanager
-def one_blas_thread() -> Iterator[None]:
+def one_blas_thread(*, load_scipy: bool = True) -> Iterator[None]:
     """Run the block (or, as a decorator, the function) with every BLAS library of this
     process limited to one thread; the previous limits come back on exit, also on an error.
+
+    ``load_scipy=False`` limits only the libraries loaded so far (numpy's) and leaves
+    scipy unimported: for a caller that may never need scipy (the CLI, around commands
+    such as ``presets``); the searches and fits inside set their own limit, scipy's too.
 
     The limit is the process's, not the calling thread's: of two blocks entered from two
     threads at once, the first to end restores the earlier limits for the rest of the
@@ -33,7 +37,8 @@ def one_blas_thread() -> Iterator[None]:
     """
     from threadpoolctl import threadpool_limits
 
-    _load_scipy_blas()
+    if load_scipy:
+        _load_scipy_blas()
     with threadpool_limits(limits=1, user_api="blas"):
         yield
 

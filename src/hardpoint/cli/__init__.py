@@ -80,7 +80,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         parser = build_parser()
         args = parser.parse_args(_join_negative_values(words))
-        with warnings.catch_warnings(), one_blas_thread():  # see hardpoint.blas
+        with warnings.catch_warnings(), one_blas_thread(load_scipy=False):  # hardpoint.blas
             warnings.simplefilter("default")  # each warning once, as a note
             warnings.showwarning = _one_line_warning
             status = safety.run_command(args, words)
