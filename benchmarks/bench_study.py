@@ -7,8 +7,11 @@ Runs the study command in a child process twice with a fresh numba cache folder
 from the cache (warm, the usual case). Each run writes into its own temporary folder. The
 per-stage wall times are the ones the study prints itself; the PNG figures are drawn by
 the study's background processes meanwhile (``--figure-workers 0``: by the study process,
-within each stage's time). The CPU time counts those processes too. Peak memory is the largest
-resident set of the child processes. The last line is ``warm_seconds=<float>
+within each stage's time). The CPU time counts those processes too: it is the busy time of
+every core during the run (``/proc/stat``; the machine should be otherwise idle), because
+the figure workers are children of a fork server that the study process never waits for,
+so its resource usage does not count them. Peak memory is the largest resident set of the
+child processes. The last line is ``warm_seconds=<float>
 cold_seconds=<float> peak_rss_mb=<float>`` (warm: the best of ``--runs`` warm runs).
 """
 
@@ -27,6 +30,17 @@ from pathlib import Path
 STAGE = re.compile(r"^  (\S.*?)\s+([0-9.]+) s$")
 
 
+def busy_seconds() -> float | None:
+    """CPU seconds spent by every core since boot (user, nice, system, irq, softirq), or
+    None without ``/proc/stat``."""
+    try:
+        fields = Path("/proc/stat").read_text().splitlines()[0].split()[1:8]
+    except OSError:
+        return None
+    user, nice, system, _idle, _iowait, irq, softirq = (int(f) for f in fields)
+    return (user + nice + system + irq + softirq) / os.sysconf("SC_CLK_TCK")
+
+
 def run_study(out: Path, cache: Path, figure_workers: int | None
               ) -> tuple[float, float, list[tuple[str, float]], str]:
     """Wall time, CPU time (all threads and the figure processes) of one study run, its
@@ -40,10 +54,13 @@ def run_study(out: Path, cache: Path, figure_workers: int | None
         cmd += ["--figure-workers", str(figure_workers)]
     t0 = time.perf_counter()
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    b0 = busy_seconds()
     done = subprocess.run(cmd, env=env, capture_output=True, text=True, check=False)
     seconds = time.perf_counter() - t0
+    b1 = busy_seconds()
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime
+    cpu = (b1 - b0 if b0 is not None and b1 is not None
+           else r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
     if done.returncode != 0:
         raise SystemExit(f"study failed ({done.returncode}):\n{done.stdout[-2000:]}\n"
                          f"{done.stderr[-2000:]}")
@@ -76,7 +93,7 @@ def main() -> None:
     for title, seconds in stages:
         print(f"{title:<{width}}  {seconds:8.1f}  {cold_d.get(title, float('nan')):8.1f}")
     print(f"{'process (imports included)':<{width}}  {warm_s:8.1f}  {cold_s:8.1f}")
-    print(f"{'cpu time of the process':<{width}}  {warm_cpu:8.1f}  {cold_cpu:8.1f}")
+    print(f"{'cpu time (every core)':<{width}}  {warm_cpu:8.1f}  {cold_cpu:8.1f}")
     print(f"warm run: {figures}")
     print(f"cores {os.cpu_count()}; peak memory (max RSS of a run) {peak_mb:.0f} MB")
     print(f"warm_seconds={warm_s:.2f} cold_seconds={cold_s:.2f} peak_rss_mb={peak_mb:.0f}")

@@ -1,6 +1,7 @@
 """Figures written by background processes: the same files, warnings and errors as inline.
 
-Real worker processes (spawned interpreters) draw the figures; nothing is mocked.
+Real worker processes (forked from a real fork server) draw the figures; nothing is
+mocked.
 """
 
 from __future__ import annotations
@@ -180,3 +181,40 @@ def test_a_figure_that_cannot_be_pickled_is_drawn_by_the_caller(tmp_path: Path) 
     expected = (tmp_path / "expected.png").read_bytes()
     assert (tmp_path / "figure.png").read_bytes() == expected
     assert (tmp_path / "drawing.png").read_bytes() == expected
+
+
+def test_the_fork_server_preloads_every_plotting_module() -> None:
+    """A drawing of any plotting module finds its module already imported in a worker."""
+    import subprocess
+    import sys
+
+    import hardpoint.plotting as plotting
+
+    folder = Path(plotting.__file__).parent
+    expected = {f"hardpoint.plotting.{p.stem}" for p in folder.glob("*.py")
+                if p.stem not in ("__init__", "background")}
+    code = ("import sys; from hardpoint.plotting.background import PRELOAD\n"
+            "for name in PRELOAD: __import__(name)\n"
+            "print(' '.join(m for m in sys.modules if m.startswith('hardpoint.plotting.')))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True, env={**os.environ, "PYTHONPATH": str(folder.parents[1])})
+    assert expected <= set(done.stdout.split())
+
+
+def test_workers_come_from_a_fork_server_where_the_platform_has_one(tmp_path: Path) -> None:
+    import multiprocessing
+
+    method = background._context().get_start_method()
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        assert method == "forkserver"
+    else:
+        assert method == "spawn"
+    background.start_server()  # started early and again: the pool still works
+    background.start_server()
+    save(_line_figure(), tmp_path / "expected.png")
+    with background.FigurePool(2) as pool:
+        for k in range(3):
+            save(_line_figure(), tmp_path / f"f{k}.png")
+    assert pool.figures == 3
+    for k in range(3):
+        assert (tmp_path / f"f{k}.png").read_bytes() == (tmp_path / "expected.png").read_bytes()

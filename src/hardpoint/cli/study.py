@@ -99,11 +99,18 @@ def run(args: argparse.Namespace) -> int:
         write_text(args.init, DEFAULT_TEXT)
         print(f"wrote {args.init}: edit it, then run hardpoint study {args.init}")
         return 0
+    settings = settings_from_args(args)
+    if args.figure_workers < 0:
+        raise InputError("command line", "--figure-workers", args.figure_workers,
+                         "must be 0 or more")
+    if args.figure_workers:  # the workers' imports, on the other core, during ours
+        from hardpoint.plotting.background import start_server
+
+        start_server()
     from rich.console import Console
 
     from hardpoint.pipeline import run_study
 
-    settings = settings_from_args(args)
     console = Console()
     started = time.perf_counter()
 
@@ -126,9 +133,6 @@ def run(args: argparse.Namespace) -> int:
             console.print(f"[green]done[/green] in {seconds:.1f} s")
 
     try:
-        if args.figure_workers < 0:
-            raise InputError("command line", "--figure-workers", args.figure_workers,
-                             "must be 0 or more")
         with executor_from_args(args) as executor:
             finished = run_study(settings, args.out, resume=args.resume, log=print,
                                  on_stage=on_stage, on_done=on_done, executor=executor,

@@ -13,7 +13,11 @@ in the calling process instead: no figure is lost. When the block ends with an e
 an interruption, the figures queued so far are still written.
 
 The workers run at a lower scheduling priority (``nice``), so that the computation keeps
-the cores whenever it can use them and the drawing fills the idle time.
+the cores whenever it can use them and the drawing fills the idle time. They are forked
+from a fork server that has imported matplotlib and the plotting modules once
+(:data:`PRELOAD`; spawned interpreters where the platform has no fork server), and a thread
+of the pool hands them their jobs, so that saving a figure never waits for a worker to
+start.
 """
 
 from __future__ import annotations
@@ -25,7 +29,7 @@ import signal
 import time
 import warnings
 from collections.abc import Callable
-from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -88,6 +92,39 @@ def _init_worker(nice: int) -> None:
             pass
 
 
+PRELOAD = ("hardpoint.plotting.analyses", "hardpoint.plotting.drive",
+           "hardpoint.plotting.geometry", "hardpoint.plotting.optimize",
+           "hardpoint.plotting.robust", "hardpoint.plotting.sensitivity",
+           "hardpoint.plotting.surrogate", "hardpoint.plotting.sweep",
+           "hardpoint.plotting.tolerance", "hardpoint.plotting.wear",
+           "matplotlib.backends.backend_agg")
+"""Modules the fork server imports once, so that its workers start with them loaded: those
+of every drawing the study sends, and matplotlib's raster backend."""
+
+
+def _context() -> multiprocessing.context.BaseContext:
+    """Where the workers come from: a fork server where the platform has one (Linux, macOS),
+    else fresh interpreters (``spawn``). Either is safe whatever threads (numba, dask) the
+    caller runs: the server is itself a fresh interpreter, started once, with no threads.
+    It imports :data:`PRELOAD` once; spawned workers would each import them again (about
+    1.6 s of CPU time per worker)."""
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(list(PRELOAD))  # no effect once the server runs
+    return context
+
+
+def start_server() -> None:
+    """Start the fork server and its imports now, without waiting for them (nothing to do
+    where workers are spawned). A caller that will open a :class:`FigurePool` calls this
+    before its own imports, so that the two run on two cores at once."""
+    if _context().get_start_method() == "forkserver":
+        from multiprocessing import forkserver
+
+        forkserver.ensure_running()
+
+
 def _figure(job: Drawing) -> Figure:
     """The Figure itself, or ``draw(*args, **kwargs)`` built now."""
     if isinstance(job, Figure):
@@ -111,11 +148,19 @@ def _save(data: bytes, path: str | os.PathLike[str], dpi: int
     return [(str(w.message), w.category) for w in caught], time.process_time() - t0
 
 
+def _ready() -> None:
+    """A job that does nothing: sent first, it starts a worker before any figure."""
+
+
+Written = Future[tuple[list[tuple[str, type[Warning]]], float]]
+
+
 @dataclass
 class _Job:
     data: bytes
     dpi: int
-    future: Future[tuple[list[tuple[str, type[Warning]]], float]] | None
+    future: Future[Written] | None
+    """Done when the job is with the workers; its result is done when the file is."""
 
 
 @dataclass
@@ -143,6 +188,7 @@ class FigurePool:
     worker_cpu_s: float = 0.0
     _jobs: dict[Path, _Job] = field(default_factory=dict, repr=False)
     _executor: ProcessPoolExecutor | None = field(default=None, repr=False)
+    _sender: ThreadPoolExecutor | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         if isinstance(self.workers, bool) or not isinstance(self.workers, int) \
@@ -151,10 +197,13 @@ class FigurePool:
                                  "number of at least 1")
 
     def __enter__(self) -> FigurePool:
-        # spawn: a fresh interpreter, safe whatever threads (numba, dask) the caller runs
         self._executor = ProcessPoolExecutor(
-            self.workers, mp_context=multiprocessing.get_context("spawn"),
-            initializer=_init_worker, initargs=(self.nice,))
+            self.workers, mp_context=_context(), initializer=_init_worker,
+            initargs=(self.nice,))
+        # starting a worker (and a fork server's imports) takes a second or so: a thread
+        # hands the jobs over, so that the caller never waits for it
+        self._sender = ThreadPoolExecutor(1, thread_name_prefix="hardpoint-figures")
+        self._sender.submit(self._executor.submit, _ready)
         _ACTIVE.append(self)
         return self
 
@@ -170,6 +219,9 @@ class FigurePool:
                 except HardpointError:
                     pass  # the error that ended the block is the one to report
         finally:
+            if self._sender is not None:
+                self._sender.shutdown(wait=True)
+                self._sender = None
             if self._executor is not None:
                 self._executor.shutdown(wait=True, cancel_futures=kind is not None)
                 self._executor = None
@@ -191,11 +243,8 @@ class FigurePool:
         if previous is not None:  # keep the order of writes to one file
             self._finish(key, previous)
         future = None
-        if self._executor is not None:
-            try:
-                future = self._executor.submit(_save, data, str(path), dpi)
-            except BrokenProcessPool:
-                future = None
+        if self._executor is not None and self._sender is not None:
+            future = self._sender.submit(self._executor.submit, _save, data, str(path), dpi)
         self._jobs[key] = _Job(data, dpi, future)
 
     def pending(self, path: str | os.PathLike[str]) -> bool:
@@ -212,7 +261,7 @@ class FigurePool:
         try:
             if job.future is None:
                 raise BrokenProcessPool("no worker")
-            caught, cpu_s = job.future.result()
+            caught, cpu_s = job.future.result().result()
         except BrokenProcessPool:  # the worker died: draw it here, nothing is lost
             caught, cpu_s = _save(job.data, key, job.dpi)
         except HardpointError:
