@@ -201,14 +201,11 @@ def test_the_fork_server_preloads_every_plotting_module() -> None:
     assert expected <= set(done.stdout.split())
 
 
-def test_workers_come_from_a_fork_server_where_the_platform_has_one(tmp_path: Path) -> None:
-    import multiprocessing
+def test_workers_come_from_a_fork_server_on_linux(tmp_path: Path) -> None:
+    import sys
 
     method = background._context().get_start_method()
-    if "forkserver" in multiprocessing.get_all_start_methods():
-        assert method == "forkserver"
-    else:
-        assert method == "spawn"
+    assert method == ("forkserver" if sys.platform.startswith("linux") else "spawn")
     background.start_server()  # started early and again: the pool still works
     background.start_server()
     save(_line_figure(), tmp_path / "expected.png")

@@ -246,9 +246,9 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
         (:class:`~hardpoint.plotting.background.FigurePool`; the same files); 0 (the
         default here) draws each figure where it is saved. ``hardpoint study`` uses
         :data:`hardpoint.defaults.FIGURE_WORKERS`. The workers are started with the
-        ``forkserver`` method (``spawn`` where the platform has no fork server), so a script
-        that asks for them must guard its top-level code with
-        ``if __name__ == "__main__":``. The report stage waits for the last figure.
+        ``forkserver`` method on Linux (``spawn`` elsewhere), so a script that asks for
+        them must guard its top-level code with ``if __name__ == "__main__":``. The report
+        stage waits for the last figure.
 
     Raises
     ------

@@ -15,7 +15,7 @@ an interruption, the figures queued so far are still written.
 The workers run at a lower scheduling priority (``nice``), so that the computation keeps
 the cores whenever it can use them and the drawing fills the idle time. They are forked
 from a fork server that has imported matplotlib and the plotting modules once
-(:data:`PRELOAD`; spawned interpreters where the platform has no fork server), and a thread
+(:data:`PRELOAD`; spawned interpreters on other systems than Linux), and a thread
 of the pool hands them their jobs, so that saving a figure never waits for a worker to
 start.
 """
@@ -26,6 +26,7 @@ import multiprocessing
 import os
 import pickle
 import signal
+import sys
 import time
 import warnings
 from collections.abc import Callable
@@ -103,12 +104,13 @@ of every drawing the study sends, and matplotlib's raster backend."""
 
 
 def _context() -> multiprocessing.context.BaseContext:
-    """Where the workers come from: a fork server where the platform has one (Linux, macOS),
-    else fresh interpreters (``spawn``). Either is safe whatever threads (numba, dask) the
-    caller runs: the server is itself a fresh interpreter, started once, with no threads.
-    It imports :data:`PRELOAD` once; spawned workers would each import them again (about
-    1.6 s of CPU time per worker)."""
-    if "forkserver" not in multiprocessing.get_all_start_methods():
+    """Where the workers come from: a fork server on Linux, else fresh interpreters
+    (``spawn``; on macOS, where system libraries such as Accelerate are not safe to use
+    after a fork, and on Windows, which cannot fork). Either is safe whatever threads
+    (numba, dask) the caller runs: the server is itself a fresh interpreter, started once,
+    with no threads. It imports :data:`PRELOAD` once; spawned workers would each import
+    them again (about 1.6 s of CPU time per worker)."""
+    if not sys.platform.startswith("linux"):
         return multiprocessing.get_context("spawn")
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(list(PRELOAD))  # no effect once the server runs
@@ -117,7 +119,7 @@ def _context() -> multiprocessing.context.BaseContext:
 
 def start_server() -> None:
     """Start the fork server and its imports now, without waiting for them (nothing to do
-    where workers are spawned). A caller that will open a :class:`FigurePool` calls this
+    where the workers are spawned). A caller that will open a :class:`FigurePool` calls this
     before its own imports, so that the two run on two cores at once."""
     if _context().get_start_method() == "forkserver":
         from multiprocessing import forkserver
