@@ -183,22 +183,24 @@ def test_a_figure_that_cannot_be_pickled_is_drawn_by_the_caller(tmp_path: Path) 
     assert (tmp_path / "drawing.png").read_bytes() == expected
 
 
-def test_the_fork_server_preloads_every_plotting_module() -> None:
-    """A drawing of any plotting module finds its module already imported in a worker."""
-    import subprocess
+def test_a_worker_starts_with_every_plotting_module_loaded() -> None:
+    """On Linux a worker is forked from a server that imported them: a drawing of any
+    plotting module finds its module loaded (elsewhere the workers are spawned and import
+    them on demand)."""
     import sys
 
     import hardpoint.plotting as plotting
 
+    if not sys.platform.startswith("linux"):
+        pytest.skip("workers are spawned interpreters on this system")
     folder = Path(plotting.__file__).parent
     expected = {f"hardpoint.plotting.{p.stem}" for p in folder.glob("*.py")
-                if p.stem not in ("__init__", "background")}
-    code = ("import sys; from hardpoint.plotting.background import PRELOAD\n"
-            "for name in PRELOAD: __import__(name)\n"
-            "print(' '.join(m for m in sys.modules if m.startswith('hardpoint.plotting.')))")
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          check=True, env={**os.environ, "PYTHONPATH": str(folder.parents[1])})
-    assert expected <= set(done.stdout.split())
+                if p.stem != "__init__"}
+    with background.FigurePool(1) as pool:
+        assert pool._executor is not None
+        # a builtin as the job, so that unpickling it imports nothing in the worker
+        loaded = pool._executor.submit(eval, "list(__import__('sys').modules)").result()
+    assert expected <= set(loaded)
 
 
 def test_workers_come_from_a_fork_server_on_linux(tmp_path: Path) -> None:

@@ -25,6 +25,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import pickle
+import pkgutil
 import signal
 import sys
 import time
@@ -93,14 +94,12 @@ def _init_worker(nice: int) -> None:
             pass
 
 
-PRELOAD = ("hardpoint.plotting.analyses", "hardpoint.plotting.drive",
-           "hardpoint.plotting.geometry", "hardpoint.plotting.optimize",
-           "hardpoint.plotting.robust", "hardpoint.plotting.sensitivity",
-           "hardpoint.plotting.surrogate", "hardpoint.plotting.sweep",
-           "hardpoint.plotting.tolerance", "hardpoint.plotting.wear",
+PRELOAD = (*(f"hardpoint.plotting.{m.name}"
+              for m in pkgutil.iter_modules([str(Path(__file__).parent)])),
            "matplotlib.backends.backend_agg")
-"""Modules the fork server imports once, so that its workers start with them loaded: those
-of every drawing the study sends, and matplotlib's raster backend."""
+"""Modules the fork server imports once, so that its workers start with them loaded: every
+module of :mod:`hardpoint.plotting` (the drawings and the classes they are sent with) and
+matplotlib's raster backend."""
 
 
 def _context() -> multiprocessing.context.BaseContext:
