@@ -42,6 +42,27 @@ def _line_figure(title: str = "camber through the stroke") -> Figure:
     return fig
 
 
+def _assert_same_png(got: Path, expected: Path) -> None:
+    """The two files are the same bytes; if not, the message says how their pixels differ
+    (none: only the compression differs)."""
+    a, b = got.read_bytes(), expected.read_bytes()
+    if a == b:
+        return
+    from matplotlib.image import imread
+
+    pa, pb = imread(got), imread(expected)
+    if pa.shape != pb.shape:
+        detail = f"pixel arrays {pa.shape} and {pb.shape}"
+    else:
+        rows, cols = np.nonzero(np.any(pa != pb, axis=-1))
+        detail = ("no pixel differs (only the compression)" if rows.size == 0 else
+                  f"{rows.size} pixels differ, rows {rows.min()}-{rows.max()}, "
+                  f"columns {cols.min()}-{cols.max()}, largest difference "
+                  f"{np.abs(pa - pb).max():.3f}")
+    raise AssertionError(f"{got.name} ({len(a)} bytes) is not {expected.name} "
+                         f"({len(b)} bytes): {detail}")
+
+
 def _pngs(folder: Path) -> dict[str, bytes]:
     return {p.relative_to(folder).as_posix(): p.read_bytes()
             for p in sorted(folder.rglob("*.png"))}
@@ -57,7 +78,7 @@ def test_a_pool_writes_the_same_bytes_as_an_inline_save(tmp_path: Path) -> None:
         assert background.exists(tmp_path / "pooled.png")
     assert background.active() is None
     assert pool.figures == 1 and pool.worker_cpu_s > 0.0
-    assert (tmp_path / "pooled.png").read_bytes() == (tmp_path / "inline.png").read_bytes()
+    _assert_same_png(tmp_path / "pooled.png", tmp_path / "inline.png")
 
 
 TRAVEL = Travel(-120.0, 120.0, 41)
@@ -105,7 +126,7 @@ def test_a_later_figure_for_the_same_file_wins(tmp_path: Path) -> None:
     with background.FigurePool(2):
         save(_line_figure("first"), tmp_path / "f.png")
         save(_line_figure("second"), tmp_path / "f.png")
-    assert (tmp_path / "f.png").read_bytes() == (tmp_path / "expected.png").read_bytes()
+    _assert_same_png(tmp_path / "f.png", tmp_path / "expected.png")
 
 
 def test_a_workers_font_warning_reaches_the_caller(tmp_path: Path) -> None:
@@ -115,7 +136,7 @@ def test_a_workers_font_warning_reaches_the_caller(tmp_path: Path) -> None:
     with pytest.warns(PlotFontWarning, match="pooled.png"):
         with background.FigurePool(1):
             save(_line_figure(title), tmp_path / "pooled.png")
-    assert (tmp_path / "pooled.png").read_bytes() == (tmp_path / "inline.png").read_bytes()
+    _assert_same_png(tmp_path / "pooled.png", tmp_path / "inline.png")
 
 
 def test_a_figure_that_cannot_be_written_names_its_file(tmp_path: Path) -> None:
@@ -137,10 +158,10 @@ def test_figures_of_a_killed_worker_are_drawn_by_the_caller(tmp_path: Path) -> N
             os.kill(pid, signal.SIGKILL)
         for k in range(3):
             save(_line_figure(), tmp_path / f"after_{k}.png")
-    expected = (tmp_path / "expected.png").read_bytes()
     for name in ("first.png", "after_0.png", "after_1.png", "after_2.png"):
-        assert (tmp_path / name).read_bytes() == expected
+        _assert_same_png(tmp_path / name, tmp_path / "expected.png")
     assert pool.figures == 4
+    assert pool.drawn_here == 3  # the three saved after the kill
 
 
 def test_a_drawing_function_that_returns_no_figure_is_an_error(tmp_path: Path) -> None:
@@ -178,9 +199,8 @@ def test_a_figure_that_cannot_be_pickled_is_drawn_by_the_caller(tmp_path: Path) 
         assert not pool.pending(tmp_path / "figure.png")  # already written, here
         draw_and_save(tmp_path / "drawing.png", lambda t: _line_figure(t), "unpicklable")
         assert not pool.pending(tmp_path / "drawing.png")
-    expected = (tmp_path / "expected.png").read_bytes()
-    assert (tmp_path / "figure.png").read_bytes() == expected
-    assert (tmp_path / "drawing.png").read_bytes() == expected
+    _assert_same_png(tmp_path / "figure.png", tmp_path / "expected.png")
+    _assert_same_png(tmp_path / "drawing.png", tmp_path / "expected.png")
 
 
 def test_a_worker_starts_with_every_plotting_module_loaded() -> None:
@@ -216,4 +236,4 @@ def test_workers_come_from_a_fork_server_on_linux(tmp_path: Path) -> None:
             save(_line_figure(), tmp_path / f"f{k}.png")
     assert pool.figures == 3
     for k in range(3):
-        assert (tmp_path / f"f{k}.png").read_bytes() == (tmp_path / "expected.png").read_bytes()
+        _assert_same_png(tmp_path / f"f{k}.png", tmp_path / "expected.png")

@@ -181,12 +181,15 @@ class FigurePool:
         Figures written so far through the pool.
     worker_cpu_s : float
         CPU seconds the workers spent drawing them, s.
+    drawn_here : int
+        Of those, figures the calling process drew because their worker had died.
     """
 
     workers: int = 2
     nice: int = 10
     figures: int = 0
     worker_cpu_s: float = 0.0
+    drawn_here: int = 0
     _jobs: dict[Path, _Job] = field(default_factory=dict, repr=False)
     _executor: ProcessPoolExecutor | None = field(default=None, repr=False)
     _sender: ThreadPoolExecutor | None = field(default=None, repr=False)
@@ -265,6 +268,7 @@ class FigurePool:
             caught, cpu_s = job.future.result().result()
         except BrokenProcessPool:  # the worker died: draw it here, nothing is lost
             caught, cpu_s = _save(job.data, key, job.dpi)
+            self.drawn_here += 1
         except HardpointError:
             raise
         except Exception as exc:
