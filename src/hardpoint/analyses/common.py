@@ -172,9 +172,10 @@ class PoseTriplet:
         r0, rm, rp = knuckle_frame(self.mid), knuckle_frame(self.minus), knuckle_frame(self.plus)
         dz = self.plus.wheel_center[..., 2] - self.minus.wheel_center[..., 2]
         omega = np.einsum("...ik,...jk->...ij", rp - rm, r0) / dz[..., None, None]
-        return 0.5 * np.stack([omega[..., 2, 1] - omega[..., 1, 2],
-                               omega[..., 0, 2] - omega[..., 2, 0],
-                               omega[..., 1, 0] - omega[..., 0, 1]], axis=-1)
+        return np.asarray(0.5 * np.stack([omega[..., 2, 1] - omega[..., 1, 2],
+                                          omega[..., 0, 2] - omega[..., 2, 0],
+                                          omega[..., 1, 0] - omega[..., 0, 1]], axis=-1),
+                          dtype=np.float64)
 
 
 def take(poses: Poses, index: npt.ArrayLike) -> Poses:

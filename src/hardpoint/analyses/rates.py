@@ -89,8 +89,8 @@ class SpringModel:
 
     def energy_n_mm(self, length_mm: npt.ArrayLike) -> FloatArray:
         """Elastic energy ``k max(0, L_free - L)^2 / 2``, N mm."""
-        return 0.5 * self.stiffness_n_per_mm * np.maximum(self.compression_mm(length_mm),
-                                                          0.0) ** 2
+        compression = np.maximum(self.compression_mm(length_mm), 0.0)
+        return np.asarray(0.5 * self.stiffness_n_per_mm * compression**2, dtype=np.float64)
 
 
 def _spring_lengths(corner: Corner, travel: FloatArray) -> tuple[FloatArray, np.ndarray, str]:
