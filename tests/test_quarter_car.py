@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from bisect import bisect_right
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -148,6 +150,22 @@ def test_undamped_bounce_conserves_energy() -> None:
     assert sim.stat("liftoffs")[0, 0, 0] >= 2
     # RK4 is 4th order between the contact kinks and loses a little at each crossing
     assert np.ptp(energy) < 1e-4 * (ms + mu) * g * 0.1
+
+
+def _interp_scalar(xp: np.ndarray, fp: np.ndarray) -> Callable[[float], float]:
+    """``np.interp(x, xp, fp)`` for one float ``x``, bit for bit, without numpy's overhead
+    per call (the reference calls it about a million times)."""
+    xl, fl = xp.tolist(), fp.tolist()
+
+    def value(x: float) -> float:
+        if x >= xl[-1]:
+            return fl[-1]
+        if x < xl[0]:
+            return fl[0]
+        j = bisect_right(xl, x) - 1
+        return (fl[j + 1] - fl[j]) / (xl[j + 1] - xl[j]) * (x - xl[j]) + fl[j]
+
+    return value
 
 
 def _reference(qc: qcar.QuarterCar, road, road_slope, speed: float, t_end: float,
@@ -376,9 +394,10 @@ def test_iso_roads_match_an_independent_event_located_integration(
     assert sim.substeps[0, 0, 0] > 1          # the default path: long steps where smooth
     xs = np.arange(env.size) * dx
     slope = np.diff(env) / dx
-
-    def road(p: float) -> float:
-        return float(np.interp(p, xs, env))
+    road = _interp_scalar(xs, env)
+    probe = np.random.default_rng(1).uniform(-1.0, xs[-1] + 1.0, 2000)
+    assert [road(p) for p in np.concatenate([probe, xs[:50]]).tolist()] == \
+        np.interp(np.concatenate([probe, xs[:50]]), xs, env).tolist()
 
     def road_slope(p: float) -> float:
         i = min(max(int(p / dx), 0), slope.size - 1)
