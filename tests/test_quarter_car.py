@@ -395,9 +395,9 @@ def test_iso_roads_match_an_independent_event_located_integration(
     xs = np.arange(env.size) * dx
     slope = np.diff(env) / dx
     road = _interp_scalar(xs, env)
-    probe = np.random.default_rng(1).uniform(-1.0, xs[-1] + 1.0, 2000)
-    assert [road(p) for p in np.concatenate([probe, xs[:50]]).tolist()] == \
-        np.interp(np.concatenate([probe, xs[:50]]), xs, env).tolist()
+    probe = np.concatenate([np.random.default_rng(1).uniform(-1.0, xs[-1] + 1.0, 2000),
+                            xs[:50]])  # random points and grid points
+    assert [road(p) for p in probe.tolist()] == np.interp(probe, xs, env).tolist()
 
     def road_slope(p: float) -> float:
         i = min(max(int(p / dx), 0), slope.size - 1)
