@@ -355,6 +355,61 @@ def test_failed_designs_never_crash_and_are_avoided(rover) -> None:
     assert all(f is None for f in res.failure)
 
 
+# -- the convergence figure ----------------------------------------------------------------
+
+def _history_lines(fig):
+    """(top, bottom, twin or None) axes of a history figure."""
+    top, bottom, *rest = fig.axes
+    return top, bottom, (rest[0] if rest else None)
+
+
+def test_the_convergence_figure_draws_every_run_and_no_made_up_violation(rover) -> None:
+    from hardpoint.plotting.optimize import history_figure
+
+    var = "tierod_inner.z"
+    model = LinearModel(rover, {"Tx": {var: -0.05}})
+    res = optimize(rover, [var], exact_model=model, weights=(0.0, 1.0),
+                   constraints=PAPER_CONSTRAINTS, restarts=2,
+                   nsga2=NSGA2Settings(population=12, generations=6, seed=1,
+                                       handle_interrupt=False))
+    assert len(res.restarts) == 2
+    fig = history_figure(res)
+    top, bottom, twin = _history_lines(fig)
+    feasible = [ln for ln in top.get_lines() if ln.get_label().startswith("feasible designs")]
+    assert [ln.get_label() for ln in feasible] == [
+        f"feasible designs, run {k + 1} (seed {r.seed})" for k, r in enumerate(res.restarts)]
+    for line, run in zip(feasible, res.restarts, strict=True):
+        assert_array_equal(line.get_ydata(), [r.n_feasible for r in run.history])
+    assert len(bottom.get_lines()) == 2 * len(res.objectives)
+    cvs = [r.min_cv for run in res.restarts for r in run.history]
+    if twin is None:  # a feasible design in every generation: said, not drawn
+        assert all(cv == 0.0 for cv in cvs)
+        assert any("smallest violation 0" in t.get_text() for t in top.texts)
+    else:  # drawn only where it is positive, as it is
+        for line, run in zip(twin.get_lines(), res.restarts, strict=True):
+            y = np.asarray(line.get_ydata(), dtype=float)
+            cv = np.array([r.min_cv for r in run.history])
+            assert_array_equal(np.isnan(y), cv == 0.0)
+            assert_array_equal(y[cv > 0.0], cv[cv > 0.0])
+
+
+def test_the_convergence_figure_of_an_infeasible_run_draws_its_violation(rover) -> None:
+    from hardpoint.plotting.optimize import history_figure
+
+    var = "lca_outer.z"
+    model = LinearModel(rover, {"Cs": {var: 0.01}})
+    impossible = ConstraintSet((Constraint("Cs", "Cs", lower=10.0, upper=11.0),))
+    res = optimize(rover, [var], constraints=impossible, exact_model=model, restarts=1,
+                   nsga2=NSGA2Settings(population=12, generations=5, seed=2,
+                                       handle_interrupt=False))
+    top, bottom, twin = _history_lines(history_figure(res))
+    assert twin is not None and twin.get_yscale() == "log"
+    (line,) = twin.get_lines()
+    assert_array_equal(line.get_ydata(), [r.min_cv for r in res.history])
+    assert [ln.get_label() for ln in top.get_lines()] == ["feasible designs"]  # one run
+    assert any("no feasible design" in t.get_text() for t in bottom.texts)
+
+
 # -- the exact kinematics ------------------------------------------------------------------
 
 def test_best_bump_steer_with_only_tierod_inner_z_free(rover) -> None:

@@ -100,30 +100,57 @@ def curve_figure(sweeps: Sequence[Sweep], labels: Sequence[str], metric: str) ->
 
 
 def history_figure(result: OptimizationResult) -> Figure:
-    """Convergence: feasible designs, smallest violation and best objectives per generation."""
-    gens = np.array([r.n_gen for r in result.history])
+    """Convergence of every NSGA-II run (restart) of ``result``, one line style per run:
+    feasible designs, the smallest violation and the best feasible objectives per
+    generation.
+
+    The smallest violation is drawn (log scale) only for generations with no feasible
+    design: once a design is feasible it is 0, which a log scale cannot show, and the
+    figure says so instead of drawing a made-up floor.
+    """
+    runs = [(f"run {k + 1} (seed {r.seed})", r.history) for k, r in enumerate(result.restarts)
+            if r.history] or [(f"seed {result.seed}", result.history)]
+    styles = ("-", "--", ":", "-.")
     fig = Figure(figsize=(6.4, 5.6), layout="constrained")
     top, bottom = fig.subplots(2, 1, sharex=True)
-    top.plot(gens, [r.n_feasible for r in result.history], color="C0", label="feasible designs")
+    violation = [(label, np.array([r.n_gen for r in h]),
+                  np.array([r.min_cv if r.min_cv > 0.0 else np.nan for r in h]))
+                 for label, h in runs]
+    any_violation = any(np.isfinite(v).any() for _, _, v in violation)
+    twin = top.twinx() if any_violation else None
+    any_best = False
+    for k, (label, history) in enumerate(runs):
+        style = styles[k % len(styles)]
+        gens = np.array([r.n_gen for r in history])
+        several = f", {label}" if len(runs) > 1 else ""
+        top.plot(gens, [r.n_feasible for r in history], color="C0", ls=style,
+                 label=f"feasible designs{several}")
+        if twin is not None:
+            twin.semilogy(violation[k][1], violation[k][2], color="C3", ls=style)
+        best = np.array([r.best_f for r in history], dtype=np.float64).reshape(len(history), -1)
+        any_best |= bool(np.isfinite(best).any())
+        for j in range(best.shape[1]):
+            bottom.plot(gens, best[:, j], color=f"C{j}", ls=style,
+                        label=f"best f{j + 1} = {result.objectives[j]}{several}")
     top.set_ylabel("feasible designs")
     top.set_ylim(bottom=0.0, top=max(1.0, 1.05 * result.pop_size))
-    twin = top.twinx()
-    twin.semilogy(gens, [max(r.min_cv, 1e-12) for r in result.history], color="C3")
-    twin.set_ylabel("smallest violation", color="C3")
-    best = np.array([r.best_f for r in result.history], dtype=np.float64)
-    for j in range(best.shape[1]):
-        bottom.plot(gens, best[:, j], label=f"best f{j + 1} = {result.objectives[j]}")
-    if not np.isfinite(best).any():
+    if twin is not None:
+        twin.set_ylabel("smallest violation (while none is feasible)", color="C3")
+    else:
+        top.text(0.98, 0.06, "a feasible design in every generation (smallest violation 0)",
+                 ha="right", va="bottom", fontsize=8, transform=top.transAxes)
+    if len(runs) > 1:
+        top.legend(fontsize=8, loc="center right")
+    if not any_best:
         bottom.text(0.5, 0.5, "no feasible design in any generation", ha="center",
                     va="center", transform=bottom.transAxes)
-    bottom.set_xlabel("generation")
+    bottom.set_xlabel("generation (of each run)")
     bottom.set_ylabel("best feasible objective, deg")
-    if np.isfinite(best).any():
+    if any_best:
         bottom.legend(fontsize=8)
     for ax in (top, bottom):
         ax.grid(True, alpha=0.3)
     return fig
-
 
 
 def pareto_points_figure(f1: np.ndarray, f2: np.ndarray, feasible: np.ndarray,

@@ -624,7 +624,7 @@ def optimisation(results: StudyResults, png_dir: Path) -> report.Section:
                          formats={"design": "{:d}"})]))
         if background.exists(folder / "history.png"):
             blocks.append(report.Image.from_file(
-                folder / "history.png", f"Convergence of the {label} run: feasible "
+                folder / "history.png", f"Convergence of each {label} NSGA-II run: feasible "
                                         "designs, smallest violation and best objectives per "
                                         "generation"))
         if opt.surrogate_error:
