@@ -24,6 +24,7 @@ from hardpoint.tyre.wear import (
     SUMMARY_FIGURES,
     compare,
     effect_curve,
+    effect_over_ranges,
     relative_change_pct,
     stroke_mean,
     wear_of_curves,
@@ -271,3 +272,45 @@ def test_figures(tmp_path: Path, tyre) -> None:
         effect_figure([effect_curve(tyre, "toe"), effect_curve(tyre, "camber")])
     with pytest.raises(ValueError):
         stroke_figure([])
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.sampled_from(["camber", "toe"]),
+       st.lists(arrays(np.float64, st.integers(1, 30),
+                       elements=st.floats(-15.0, 15.0) | st.just(np.nan))
+                .filter(lambda a: bool(np.isfinite(a).any())), min_size=1, max_size=3))
+def test_effect_over_ranges_covers_every_range_and_zero(rover, angle: str,
+                                                        angles: list[np.ndarray]) -> None:
+    tyre = TyreModel.from_corner(rover)
+    curve, ranges = effect_over_ranges(tyre, angle, angles)
+    assert ranges == [(float(np.nanmin(a)), float(np.nanmax(a))) for a in angles]
+    x = curve.angle_deg
+    assert x.size == 201 and np.all(np.diff(x) > 0.0)
+    assert x[0] < min(0.0, *(lo for lo, _ in ranges))
+    assert x[-1] > max(0.0, *(hi for _, hi in ranges))
+    # the curve is the tyre's own wear work at those angles, the other angle 0
+    direct = (tyre.wear(0.0, x) if angle == "camber" else tyre.wear(x, 0.0)).total_nmm
+    np.testing.assert_array_equal(curve.wear_nmm, np.broadcast_to(direct, x.shape))
+
+
+def test_the_comparison_figures_show_the_range_each_corner_sweeps(tyre) -> None:
+    from hardpoint import palette
+    from hardpoint.pipeline.wear import range_curves
+
+    camber, toe = synthetic()
+    a = wear_of_curves(TRAVEL, camber, toe, tyre, name="before-corner")
+    b = wear_of_curves(TRAVEL, 0.5 * camber, 0.2 * toe, tyre, name="after-corner")
+    curves, ranges, title = range_curves(tyre, "toe", ["parts"], (a, b))
+    assert [(s.label, s.color) for s, _, _ in ranges] == [
+        ("before-corner", palette.series("baseline").color),
+        ("after-corner", palette.series("chosen").color)]
+    assert [(lo, hi) for _, lo, hi in ranges] == [
+        (float(toe.min()), float(toe.max())), (float((0.2 * toe).min()), float((0.2 * toe).max()))]
+    assert list(curves) == ["W against toe (camber 0), Fz 810 N"] and "(parts mode)" in title
+    both, _, title = range_curves(tyre, "camber", ["signed", "parts"], (a, b))
+    assert [k.split(", ")[1] for k in both] == ["signed mode", "parts mode"]
+    assert "(signed, parts modes)" in title
+    for mode, (x, w) in zip(("signed", "parts"), both.values(), strict=True):
+        assert x[0] < min(0.0, float(camber.min())) and x[-1] > max(0.0, float(camber.max()))
+        direct = tyre.wear(0.0, x, camber_mode=mode).total_nmm
+        np.testing.assert_array_equal(w, np.broadcast_to(direct, x.shape))

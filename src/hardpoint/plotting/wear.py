@@ -88,6 +88,13 @@ def stroke_figure(results: Sequence[SweepWear], labels: Sequence[str] | None = N
 
 
 
+def effect_label(curve: WearCurve, *, with_mode: bool = False) -> str:
+    """Legend label of an effect curve: ``"W against camber (toe 0), Fz 810 N"``."""
+    other = "toe" if curve.angle == "camber" else "camber"
+    mode = f", {curve.mode} mode" if with_mode else ""
+    return f"W against {curve.angle} ({other} 0){mode}, Fz {curve.load_n:.0f} N"
+
+
 def wear_range_figure(curves: dict[str, tuple[FloatArray, FloatArray]],
                       ranges: Sequence[tuple[Series, float, float]], *, title: str,
                       x_title: str) -> Figure:
@@ -116,4 +123,4 @@ def wear_range_figure(curves: dict[str, tuple[FloatArray, FloatArray]],
     return fig
 
 
-__all__ = ["effect_figure", "stroke_figure", "wear_range_figure"]
+__all__ = ["effect_figure", "effect_label", "stroke_figure", "wear_range_figure"]

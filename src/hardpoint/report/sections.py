@@ -48,7 +48,7 @@ from hardpoint.report.validation import (
     worked_example_nmm,
 )
 from hardpoint.tyre.model import TyreModel
-from hardpoint.tyre.wear import effect_curve
+from hardpoint.tyre.wear import effect_over_ranges
 
 if TYPE_CHECKING:
     from hardpoint.analyses.summary import AnalysesSummary
@@ -174,7 +174,7 @@ def _travel(results: StudyResults) -> np.ndarray:
 
 def curves(results: StudyResults, png_dir: Path) -> report.Section:
     from hardpoint.plotting.sweep import travel_figure
-    from hardpoint.plotting.wear import wear_range_figure
+    from hardpoint.plotting.wear import effect_label, wear_range_figure
 
     designs = results.designs
     travel = _travel(results)
@@ -204,15 +204,10 @@ def curves(results: StudyResults, png_dir: Path) -> report.Section:
     tyre = TyreModel.from_corner(results.baseline.corner)
     mode = results.settings.tyre_mode
     for angle, metric in (("camber", "camber_deg"), ("toe", "toe_deg")):
-        lo = min(0.0, *(float(np.nanmin(getattr(d.sweep, metric))) for d in designs))
-        hi = max(0.0, *(float(np.nanmax(getattr(d.sweep, metric))) for d in designs))
-        pad = 0.05 * (hi - lo) + 0.1
-        x = np.linspace(lo - pad, hi + pad, 201)
-        c = effect_curve(tyre, angle, x, mode=mode)
-        curves_ = {f"W against {angle} ({'toe' if angle == 'camber' else 'camber'} 0), "
-                   f"Fz {c.load_n:.0f} N": (c.angle_deg, c.wear_nmm)}
-        ranges = [(d.series, float(np.nanmin(getattr(d.sweep, metric))),
-                   float(np.nanmax(getattr(d.sweep, metric)))) for d in designs]
+        c, spans = effect_over_ranges(tyre, angle, [getattr(d.sweep, metric) for d in designs],
+                                      camber_mode=mode)
+        curves_ = {effect_label(c): (c.angle_deg, c.wear_nmm)}
+        ranges = [(d.series, lo, hi) for d, (lo, hi) in zip(designs, spans, strict=True)]
         title = f"Wear work against {angle}, over the range every design sweeps ({mode} mode)"
         blocks.append(report.Figure(interactive.wear_curves(
             curves_, ranges, title=title, x_title=f"{angle}, deg")))

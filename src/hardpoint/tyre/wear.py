@@ -532,6 +532,36 @@ def effect_curve(tyre: TyreModel, angle: str, angles_deg: Sequence[float] | Floa
                      wear_nmm=np.broadcast_to(np.asarray(work.total_nmm), x.shape).copy())
 
 
+
+def effect_over_ranges(tyre: TyreModel, angle: str, angles_deg: Sequence[npt.ArrayLike], *,
+                       camber_mode: str = "parts", points: int = 201
+                       ) -> tuple[WearCurve, list[tuple[float, float]]]:
+    """The effect curve of ``angle`` over every range the designs sweep, and the ranges.
+
+    Parameters
+    ----------
+    tyre : TyreModel
+    angle : {"camber", "toe"}
+    angles_deg : sequence of array_like
+        Each design's camber or toe over its stroke, deg (NaN where it does not assemble).
+    camber_mode : {"parts", "signed", "spin"}
+    points : int
+        Samples of the curve.
+
+    Returns
+    -------
+    (curve, ranges)
+        The curve from the smallest to the largest angle of any design (0 included),
+        padded by 5 % of that span plus 0.1 deg on each side, and each design's
+        ``(min, max)``, deg.
+    """
+    ranges = [(float(np.nanmin(a)), float(np.nanmax(a))) for a in angles_deg]
+    lo = min(0.0, *(r[0] for r in ranges))
+    hi = max(0.0, *(r[1] for r in ranges))
+    pad = 0.05 * (hi - lo) + 0.1
+    x = np.linspace(lo - pad, hi + pad, points)
+    return effect_curve(tyre, angle, x, camber_mode=camber_mode), ranges
+
 __all__ = [
     "CSV_COLUMNS",
     "SUMMARY_FIGURES",
@@ -542,6 +572,7 @@ __all__ = [
     "WearSummary",
     "compare",
     "effect_curve",
+    "effect_over_ranges",
     "relative_change_pct",
     "stroke_mean",
     "wear_of_curves",
