@@ -113,11 +113,7 @@ def history_figure(result: OptimizationResult) -> Figure:
     styles = ("-", "--", ":", "-.")
     fig = Figure(figsize=(6.4, 5.6), layout="constrained")
     top, bottom = fig.subplots(2, 1, sharex=True)
-    violation = [(label, np.array([r.n_gen for r in h]),
-                  np.array([r.min_cv if r.min_cv > 0.0 else np.nan for r in h]))
-                 for label, h in runs]
-    any_violation = any(np.isfinite(v).any() for _, _, v in violation)
-    twin = top.twinx() if any_violation else None
+    twin = top.twinx() if any(r.min_cv > 0.0 for _, h in runs for r in h) else None
     any_best = False
     for k, (label, history) in enumerate(runs):
         style = styles[k % len(styles)]
@@ -126,7 +122,8 @@ def history_figure(result: OptimizationResult) -> Figure:
         top.plot(gens, [r.n_feasible for r in history], color="C0", ls=style,
                  label=f"feasible designs{several}")
         if twin is not None:
-            twin.semilogy(violation[k][1], violation[k][2], color="C3", ls=style)
+            twin.semilogy(gens, [r.min_cv if r.min_cv > 0.0 else np.nan for r in history],
+                          color="C3", ls=style)
         best = np.array([r.best_f for r in history], dtype=np.float64).reshape(len(history), -1)
         any_best |= bool(np.isfinite(best).any())
         for j in range(best.shape[1]):

@@ -532,7 +532,6 @@ def effect_curve(tyre: TyreModel, angle: str, angles_deg: Sequence[float] | Floa
                      wear_nmm=np.broadcast_to(np.asarray(work.total_nmm), x.shape).copy())
 
 
-
 def effect_over_ranges(tyre: TyreModel, angle: str, angles_deg: Sequence[npt.ArrayLike], *,
                        camber_mode: str = "parts", points: int = 201
                        ) -> tuple[WearCurve, list[tuple[float, float]]]:
@@ -561,6 +560,7 @@ def effect_over_ranges(tyre: TyreModel, angle: str, angles_deg: Sequence[npt.Arr
     pad = 0.05 * (hi - lo) + 0.1
     x = np.linspace(lo - pad, hi + pad, points)
     return effect_curve(tyre, angle, x, camber_mode=camber_mode), ranges
+
 
 __all__ = [
     "CSV_COLUMNS",
