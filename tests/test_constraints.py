@@ -47,12 +47,14 @@ def _responses(**values: float) -> dict[str, np.ndarray]:
 
 
 # SPEC, "Engineering guards": over the stroke caster range <= 2 deg, KPI range <= 6 deg,
-# trail >= -3 mm, scrub radius within 8 mm of the baseline's.
+# trail >= -3 mm, scrub radius within 8 mm of the baseline's, wheel-centre fore-aft movement
+# (recession) <= 10 mm.
 GUARD_TABLE = {
     "caster_range_deg": (None, 2.0, "deg"),
     "kpi_range_deg": (None, 6.0, "deg"),
     "trail_min_mm": (-3.0, None, "mm"),
     "scrub_change_max_mm": (None, 8.0, "mm"),
+    "recession_range_mm": (None, 10.0, "mm"),
 }
 
 

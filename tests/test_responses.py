@@ -30,7 +30,7 @@ def _sweep(corner):
     sw = sweep_batch(corner, None, TRAVEL, derivatives=False)
     return type("One", (), {name: getattr(sw, name)[0] for name in (
         "camber_deg", "toe_deg", "caster_deg", "kpi_deg", "scrub_radius_mm", "trail_mm",
-        "half_track_change_mm")})
+        "half_track_change_mm", "wheel_center_x_shift_mm")})
 
 
 def _short_upper_arm(points: np.ndarray) -> np.ndarray:
@@ -59,6 +59,8 @@ def test_guards_are_the_stroke_extremes_of_the_sweep(rover, rover_opt) -> None:
         assert r["trail_min_mm"][d] == np.min(sw.trail_mm)
         assert r["scrub_change_max_mm"][d] == np.max(np.abs(sw.scrub_radius_mm
                                                             - base.scrub_radius_mm))
+        x = sw.wheel_center_x_shift_mm
+        assert r["recession_range_mm"][d] == np.max(x) - np.min(x)
     assert r["scrub_change_max_mm"][0] == 0.0  # the baseline against itself
     assert r["scrub_change_max_mm"][1] > 0.0
 

@@ -33,7 +33,8 @@ def test_default_text_is_the_spec_default() -> None:
         "caster_range_deg": ("caster_range_deg", None, 2.0),
         "kpi_range_deg": ("kpi_range_deg", None, 6.0),
         "trail_min_mm": ("trail_min_mm", -3.0, None),
-        "scrub_change_max_mm": ("scrub_change_max_mm", None, 8.0)}
+        "scrub_change_max_mm": ("scrub_change_max_mm", None, 8.0),
+        "recession_range_mm": ("recession_range_mm", None, 10.0)}
     assert s.constraint_profile == "paper+guards" and s.screen_by is None
     assert (s.restarts, s.feasibility_starts) == (2, 8)
     assert (s.tolerance_deg, s.tolerance_mm) == (1e-6, 1e-4)

@@ -260,6 +260,11 @@ class Corner:
         ``"left"`` for every file; ``"right"`` only for :meth:`mirrored` corners.
     tolerances : Tolerances or None
         Manufacturing tolerances of the hardpoints (the ``[tolerances]`` table), if given.
+    baseline_points : ndarray, shape (11, 3), or None
+        Hardpoints of the baseline this design was optimised from (the ``[baseline]``
+        table), mm: Km and the scrub guard of the design are measured against it.
+    baseline_name : str or None
+        That baseline's name.
     """
 
     points: FloatArray
@@ -269,12 +274,36 @@ class Corner:
     name: str = "corner"
     side: Side = "left"
     tolerances: Tolerances | None = None
+    baseline_points: FloatArray | None = None
+    baseline_name: str | None = None
 
     def __post_init__(self) -> None:
         pts = _readonly(self.points)
         if pts.shape != (len(POINTS), 3):
             raise ValueError(f"points must have shape ({len(POINTS)}, 3), got {pts.shape}")
         object.__setattr__(self, "points", pts)
+        if self.baseline_points is not None:
+            base = _readonly(self.baseline_points)
+            if base.shape != (len(POINTS), 3):
+                raise ValueError(f"baseline_points must have shape ({len(POINTS)}, 3), "
+                                 f"got {base.shape}")
+            object.__setattr__(self, "baseline_points", base)
+
+    def with_baseline(self, baseline: Corner) -> Corner:
+        """Return a copy that records ``baseline`` (its points and name) as the design it
+        was optimised from."""
+        return dataclasses.replace(self, baseline_points=np.array(baseline.points),
+                                   baseline_name=baseline.name)
+
+    def reference(self) -> Corner:
+        """The baseline this design was optimised from (the design's wheel, vehicle, tyre
+        and tolerances with the recorded baseline points), or the design itself when none
+        is recorded. Km and the scrub guard are measured against it."""
+        if self.baseline_points is None:
+            return self
+        return dataclasses.replace(self, points=np.array(self.baseline_points),
+                                   name=self.baseline_name or f"{self.name}-baseline",
+                                   baseline_points=None, baseline_name=None)
 
     def point(self, name: str) -> FloatArray:
         """Return the coordinates (3,) in mm of the hardpoint ``name``."""
@@ -316,7 +345,11 @@ class Corner:
         pts = np.array(self.points)
         pts[:, 1] *= -1.0
         side: Side = "right" if self.side == "left" else "left"
-        return dataclasses.replace(self, points=pts, side=side)
+        base = None
+        if self.baseline_points is not None:
+            base = np.array(self.baseline_points)
+            base[:, 1] *= -1.0
+        return dataclasses.replace(self, points=pts, side=side, baseline_points=base)
 
     @property
     def side_sign(self) -> float:

@@ -39,7 +39,8 @@ SELECTION_RESPONSES: tuple[str, ...] = ("Cs", "Cx", "Ts", "Tx")
 response of the objectives and the enabled constraints instead (``by = "used"``)."""
 
 WEIGHTS: tuple[float, float] = (1.0, 1.5)
-"""Decision weights of the normalised objectives (camber, toe) for the compromise design."""
+"""Decision weights of the objectives (camber, toe) for the compromise design, in their own
+units (deg) by default (see :data:`DECISION`): toe, which matters most for wear, counts more."""
 
 TRAVEL_MIN_MM = -120.0
 TRAVEL_MAX_MM = 120.0
@@ -83,6 +84,7 @@ GUARD_CONSTRAINTS: dict[str, tuple[str, float | None, float | None]] = {
     "kpi_range_deg": ("kpi_range_deg", None, 6.0),              # over the stroke, deg
     "trail_min_mm": ("trail_min_mm", -3.0, None),               # everywhere, mm
     "scrub_change_max_mm": ("scrub_change_max_mm", None, 8.0),  # from the baseline's, mm
+    "recession_range_mm": ("recession_range_mm", None, 10.0),   # wheel-centre fore-aft, mm
 }
 """Stroke-wide engineering guards, in the same form."""
 
@@ -135,6 +137,25 @@ TOLERANCE_SAMPLER = "sobol"
 TOLERANCE_METHODS: tuple[str, ...] = ("regression", "sobol")
 TOLERANCE_METHOD = "regression"
 """Contributions of a tolerance study: regression on the samples or Sobol indices."""
+
+BUILD_READY = True
+"""Whether an optimisation delivers the build-ready design (``chosen.toml``) beside the
+on-paper optimum (``nominal.toml``)."""
+BUILD_READY_MIN_YIELD = 0.99
+"""Share of built corners (to the corner's tolerances, aligned) that must meet every
+constraint."""
+BUILD_READY_SAMPLES = 1024
+"""Common tolerance samples the build-ready search steers by."""
+BUILD_READY_CHECK_SAMPLES = 4096
+"""Fresh tolerance samples the delivered and the on-paper design are judged on."""
+DRAWING_RESOLUTION_MM = 0.001
+"""Grid of the delivered coordinates, mm (the resolution of the source's hardpoint table)."""
+
+DECISIONS: tuple[str, ...] = ("literal", "scaled")
+DECISION = "literal"
+"""How the compromise design is picked from the Pareto set: ``"literal"`` minimises
+``w1 f1 + w2 f2`` in the objectives' own units (deg), as the source study weights them;
+``"scaled"`` divides each objective by its baseline-to-floor distance first."""
 
 FIGURE_WORKERS = 2
 """Background processes that draw and write a study's PNG figures while it computes."""

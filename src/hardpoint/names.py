@@ -45,6 +45,7 @@ PAPER_RESPONSES: tuple[str, ...] = ("Cs", "Cx", "Ts", "Tx", "Sm", "Ctm", "Km")
 
 GUARD_RESPONSES: tuple[str, ...] = (
     "caster_range_deg", "kpi_range_deg", "trail_min_mm", "scrub_change_max_mm",
+    "recession_range_mm",
 )
 """Stroke-wide guard responses: the paper checks caster and KPI only at the design position."""
 
@@ -67,6 +68,8 @@ RESPONSE_DESCRIPTIONS: dict[str, str] = {
     "trail_min_mm": "smallest mechanical trail over the stroke, mm",
     "scrub_change_max_mm": "largest |scrub radius - baseline design's scrub radius| at the same "
                            "travel, over the stroke, mm",
+    "recession_range_mm": "max - min of the wheel centre's fore-aft (x) position over the "
+                          "stroke (wheel recession), mm",
     "W": "comprehensive wear work: stroke mean of the brush-model wear work, N·mm per contact "
          "passage",
     "W_camber": "camber part of the comprehensive wear work, N·mm per contact passage",
@@ -76,7 +79,8 @@ RESPONSE_DESCRIPTIONS: dict[str, str] = {
 RESPONSE_UNITS: dict[str, str] = {
     **{name: "deg" for name in ("Cs", "Cx", "Ts", "Tx", "Ctm", "Km", "caster_range_deg",
                                 "kpi_range_deg")},
-    **{name: "mm" for name in ("Sm", "trail_min_mm", "scrub_change_max_mm")},
+    **{name: "mm" for name in ("Sm", "trail_min_mm", "scrub_change_max_mm",
+                               "recession_range_mm")},
     **{name: "N·mm" for name in WEAR_RESPONSES},
 }
 """Unit of each response."""

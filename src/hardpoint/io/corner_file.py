@@ -49,7 +49,7 @@ TEMPLATE = "double_wishbone"
 FRAME = "adams"
 UNITS = "mm"
 TOP_KEYS = ("template", "frame", "units", "name", "points", "wheel", "vehicle", "tyre",
-            "tolerances", "checks")
+            "tolerances", "checks", "baseline")
 CHECKS = ("frame", "size")
 """Plausibility checks a corner file may switch off for an unusual design
 (``[checks] frame = false``, ``size = false``); see :func:`check_plausible`."""
@@ -449,8 +449,31 @@ def parse(data: dict[str, Any], source: str = "<corner>") -> Corner:
     check_name(source, "name", name)
     tolerances = (_read_tolerances(source, data["tolerances"]) if "tolerances" in data
                   else None)
+    base_pts, base_name = _read_baseline(source, data.get("baseline"))
     return Corner(points=pts, wheel=wheel, vehicle=vehicle, tyre=tyre, name=name,
-                  tolerances=tolerances)
+                  tolerances=tolerances, baseline_points=base_pts, baseline_name=base_name)
+
+
+def _read_baseline(source: str, table: object) -> tuple[np.ndarray | None, str | None]:
+    """The ``[baseline]`` table: ``name`` and ``[baseline.points]`` of the design this one
+    was optimised from (checked like ``[points]``)."""
+    if table is None:
+        return None, None
+    if not isinstance(table, dict):
+        raise InputError(source, "baseline", table, "must be a table with name and points")
+    for key in table:
+        if key not in ("name", "points"):
+            raise InputError(source, f"baseline.{key}", table[key],
+                             "unknown key (expected: name, points)")
+    if "points" not in table:
+        raise InputError(source, "baseline.points", None, "missing [baseline.points] table")
+    pts = _read_points(f"{source} [baseline]", table["points"])
+    check_points(f"{source} [baseline]", pts)
+    name = table.get("name", "baseline")
+    if not isinstance(name, str):
+        raise InputError(source, "baseline.name", name, "must be a string")
+    check_name(source, "baseline.name", name)
+    return pts, name
 
 
 def load(path: str | os.PathLike[str]) -> Corner:
@@ -543,6 +566,14 @@ def dumps(corner: Corner, comment: str | None = None) -> str:
                 lines.append(f"{f.name} = {_toml_value(value)}")
     if corner.tolerances is not None:
         lines += _tolerances_toml(corner.tolerances)
+    if corner.baseline_points is not None:
+        lines += ["", "[baseline]  # the design this one was optimised from: Km and the scrub "
+                  "guard are measured against it",
+                  f"name = {_toml_value(corner.baseline_name or 'baseline')}", "",
+                  "[baseline.points]  # [x, y, z], mm"]
+        for name, p in zip(POINTS, corner.baseline_points, strict=True):
+            x, y, z = (float(c) for c in p)
+            lines.append(f"{name:<{width}} = [{x!r}, {y!r}, {z!r}]")
     return "\n".join(lines) + "\n"
 
 

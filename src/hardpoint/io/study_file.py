@@ -111,6 +111,7 @@ Km = [-1.0, 1.0]              # KPI change from the baseline at design, deg
 # kpi_range_deg = ["none", 6.0]        # guard: KPI max - min over the stroke, deg
 # trail_min_mm = [-3.0, "none"]        # guard: mechanical trail everywhere in the stroke, mm
 # scrub_change_max_mm = ["none", 8.0]  # guard: |scrub radius - baseline's| everywhere, mm
+# recession_range_mm = ["none", 10.0]  # guard: wheel-centre fore-aft range over the stroke, mm
 # guards at full lock need a [steered] table (rack_mm = full-lock rack travel, mm;
 # travel_mm = [0.0], the wheel travels to check), e.g. scrub_lock_max_mm = ["none", 30.0]
 

@@ -58,8 +58,9 @@ FloatArray = npt.NDArray[np.float64]
 N_RESPONSES = len(RESPONSES)
 _R = {name: i for i, name in enumerate(RESPONSES)}
 _CS, _CX, _TS, _TX, _SMR, _CTM, _KM = (_R[n] for n in ("Cs", "Cx", "Ts", "Tx", "Sm", "Ctm", "Km"))
-_CRNG, _KRNG, _TRMIN, _SCRUB = (_R[n] for n in (
-    "caster_range_deg", "kpi_range_deg", "trail_min_mm", "scrub_change_max_mm"))
+_CRNG, _KRNG, _TRMIN, _SCRUB, _RECESS = (_R[n] for n in (
+    "caster_range_deg", "kpi_range_deg", "trail_min_mm", "scrub_change_max_mm",
+    "recession_range_mm"))
 _W, _WCAM, _WTOE = (_R[n] for n in ("W", "W_camber", "W_toe"))
 _LF, _LR, _LO = POINT_INDEX["lca_front"], POINT_INDEX["lca_rear"], POINT_INDEX["lca_outer"]
 _UF, _UR = POINT_INDEX["uca_front"], POINT_INDEX["uca_rear"]
@@ -131,6 +132,7 @@ def _one_design(points, camber_rad, toe_rad, side, target_z, rack, start, travel
     c_min, c_max, k_min, k_max = np.inf, -np.inf, np.inf, -np.inf
     axis_up = True
     trail_min, scrub_max = np.inf, 0.0
+    wcx_min, wcx_max = np.inf, -np.inf
     scrub_nan = False
     w_sum, wc_sum, wt_sum = 0.0, 0.0, 0.0
     w_prev, wc_prev, wt_prev = 0.0, 0.0, 0.0
@@ -163,6 +165,7 @@ def _one_design(points, camber_rad, toe_rad, side, target_z, rack, start, travel
         scrub = offx * ox + offy * oy + offz * 0.0
         trail = -(offx * fx + offy * fy + offz * 0.0)
         trail_min = min(trail_min, trail)
+        wcx_min, wcx_max = min(wcx_min, row[9]), max(wcx_max, row[9])
         if curve.shape[0] > 0:
             curve[i] = scrub
         if base_scrub.shape[0] > 0:
@@ -235,6 +238,7 @@ def _one_design(points, camber_rad, toe_rad, side, target_z, rack, start, travel
         resp[_CRNG] = c_hi - c_lo
         resp[_KRNG] = k_hi - k_lo
     resp[_TRMIN] = trail_min
+    resp[_RECESS] = wcx_max - wcx_min
     resp[_SCRUB] = np.nan if (scrub_nan or base_scrub.shape[0] == 0) else scrub_max
     if with_wear and alpha_max < math.pi / 2.0:
         resp[_W] = w_sum / span
@@ -325,11 +329,14 @@ def _tyre_constants(tyre: TyreModel | None) -> FloatArray:
 
 def _run(corner: Corner, points: npt.ArrayLike, travel: FloatArray, rack_mm: float,
          tyre_c: FloatArray, with_wear: bool, base_scrub: FloatArray, kpi_base: float,
-         residuals: bool, curves: bool = False) -> tuple[ResponseBatch, FloatArray,
-                                                          FloatArray]:
+         residuals: bool, curves: bool = False,
+         static_deg: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
+         ) -> tuple[ResponseBatch, FloatArray, FloatArray]:
     wheel = corner.wheel
-    inp = check_inputs(points, travel, static_camber_deg=wheel.static_camber_deg,
-                       static_toe_deg=wheel.static_toe_deg, rack_mm=rack_mm, side=corner.side)
+    camber, toe = ((wheel.static_camber_deg, wheel.static_toe_deg) if static_deg is None
+                   else static_deg)
+    inp = check_inputs(points, travel, static_camber_deg=camber, static_toe_deg=toe,
+                       rack_mm=rack_mm, side=corner.side)
     n, n_t = inp.points.shape[0], inp.travel_mm.size
     resp = np.empty((n, N_RESPONSES))
     code = np.empty(n, dtype=np.int8)
@@ -414,14 +421,19 @@ class FusedResponses:
                     "out)")
             self.baseline_scrub_mm = curve[0]
 
-    def __call__(self, points: npt.ArrayLike, *, residuals: bool = False) -> ResponseBatch:
+    def __call__(self, points: npt.ArrayLike, *, residuals: bool = False,
+                 static_deg: tuple[npt.ArrayLike, npt.ArrayLike] | None = None
+                 ) -> ResponseBatch:
         """Responses of hardpoints (n_designs, 11, 3) or (11, 3), mm.
 
         ``residuals=True`` also returns each design's largest rigid-link and travel
-        residuals (a few percent slower).
+        residuals (a few percent slower). ``static_deg`` = (camber, toe), each a float or
+        (n_designs,) deg, replaces the corner's static alignment that fixes each design's
+        spin axis in its knuckle (e.g. a built corner that was not aligned).
         """
         batch, _, _ = _run(self.corner, points, self.travel_mm, self.rack_mm, self._tyre_c,
-                           self.with_wear, self.baseline_scrub_mm, self.kpi_base, residuals)
+                           self.with_wear, self.baseline_scrub_mm, self.kpi_base, residuals,
+                           static_deg=static_deg)
         if len(self.names) == len(RESPONSES):
             return batch
         return ResponseBatch(

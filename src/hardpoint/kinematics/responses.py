@@ -14,7 +14,9 @@ Guard responses over the whole stroke (:data:`hardpoint.names.GUARD_RESPONSES`):
 * ``caster_range_deg`` and ``kpi_range_deg``: max - min of caster and of KPI, deg;
 * ``trail_min_mm``: the smallest mechanical trail, mm;
 * ``scrub_change_max_mm``: the largest |scrub radius - baseline scrub radius| at the same
-  travel points, mm (the baseline's scrub curve is an input, as its KPI is for ``Km``).
+  travel points, mm (the baseline's scrub curve is an input, as its KPI is for ``Km``);
+* ``recession_range_mm``: max - min of the wheel centre's fore-aft (x) position over the
+  stroke (wheel recession), mm.
 
 Wear responses (:data:`hardpoint.names.WEAR_RESPONSES`): ``W``, ``W_camber`` and ``W_toe``,
 the comprehensive wear work and its camber and toe parts, N·mm per contact passage: the
@@ -157,6 +159,7 @@ def responses(
         "kpi_range_deg": lambda: _range(result.kpi_deg, good),
         "trail_min_mm": lambda: _min(result.trail_mm, good),
         "scrub_change_max_mm": lambda: _scrub_change(result, baseline_scrub_mm, good),
+        "recession_range_mm": lambda: _range(result.wheel_center_x_shift_mm, good),
     }
     wear = None
     if any(n in WEAR_RESPONSES for n in wanted):

@@ -23,7 +23,14 @@ import numpy.typing as npt
 
 from hardpoint.blas import one_blas_thread
 from hardpoint.corner import Corner
-from hardpoint.defaults import FEASIBILITY_STARTS, OBJECTIVES, RESTARTS, WEIGHTS
+from hardpoint.defaults import (
+    DECISION,
+    DECISIONS,
+    FEASIBILITY_STARTS,
+    OBJECTIVES,
+    RESTARTS,
+    WEIGHTS,
+)
 from hardpoint.doe.design_variables import DEFAULT_HALF_RANGE_MM, DesignSpace
 from hardpoint.errors import InputError
 from hardpoint.names import DESIGN_VARIABLES, PAPER_RESPONSES, RESPONSES, variable_index
@@ -731,6 +738,7 @@ def optimize(
     extend_variables: bool = False,
     tolerance: Tolerance = DEFAULT_TOLERANCE,
     model_id: str = "",
+    decision: str = DECISION,
 ) -> OptimizationResult:
     """Optimise the hardpoints of ``corner`` for small camber and toe change with NSGA-II.
 
@@ -764,7 +772,11 @@ def optimize(
     objective_expressions : sequence of str
         Objectives to minimise, as response expressions; default ``("Cx - Cs", "Tx - Ts")``.
     weights : sequence of float
-        Decision weights of the normalised objectives, default (1, 1.5) (camber, toe).
+        Decision weights of the objectives, default (1, 1.5) (camber, toe).
+    decision : {"literal", "scaled"}
+        ``"literal"`` (default): the compromise minimises ``sum_j w_j f_j`` in the
+        objectives' own units (deg), as the source study weights them; ``"scaled"``: each
+        objective is divided by its distance from the baseline to its floor first.
     mode : {"exact", "surrogate"}
         ``"exact"`` evaluates every individual with the kinematics; ``"surrogate"`` uses
         ``surrogate`` during the search and re-simulates the Pareto designs exactly.
@@ -799,6 +811,9 @@ def optimize(
     """
     if mode not in ("exact", "surrogate"):
         raise InputError("optimisation", "mode", mode, "expected 'exact' or 'surrogate'")
+    if decision not in DECISIONS:
+        raise InputError("optimisation", "decision", decision,
+                         f"expected one of {', '.join(DECISIONS)}")
     for key, value, least in (("restarts", restarts, 1),
                               ("feasibility_starts", feasibility_starts, 0)):
         if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < least:
@@ -964,12 +979,14 @@ def optimize(
 
     if feasible.any():
         idx = np.flatnonzero(feasible)
-        chosen = int(idx[compromise_index(F[idx], weights_t, problem.scale)])
+        scale = problem.scale if decision == "scaled" else np.ones(len(weights_t))
+        chosen = int(idx[compromise_index(F[idx], weights_t, scale)])
+        how = (f", each divided by its distance from the baseline to its floor "
+               f"({', '.join(f'{s:.4g}' for s in problem.scale)})" if decision == "scaled"
+               else ", in their own units")
         message = (f"compromise of {idx.size} feasible Pareto designs: the least weighted sum "
                    f"(weights {', '.join(f'{w:g}' for w in weights_t)}) of "
-                   f"{', '.join(objective_expressions)}, each divided by its distance from "
-                   f"the baseline to its floor "
-                   f"({', '.join(f'{s:.4g}' for s in problem.scale)})")
+                   f"{', '.join(objective_expressions)}{how}")
         any_feasible = True
     else:
         chosen = int(np.argmin(CV))

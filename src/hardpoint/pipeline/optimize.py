@@ -26,6 +26,8 @@ from hardpoint.io.corner_file import dump
 from hardpoint.io.files import atomic_path
 from hardpoint.kinematics.sweep import Sweep, sweep
 from hardpoint.names import RESPONSES
+from hardpoint.optim.build_ready import build_ready, delivered_result, tolerances_of
+from hardpoint.optim.build_ready_report import BuildReadySummary
 from hardpoint.optim.nsga2 import CHECKPOINT_NAME, GenerationRecord, NSGA2Settings
 from hardpoint.optim.optimize import (
     ExactModel,
@@ -35,7 +37,7 @@ from hardpoint.optim.optimize import (
     optimize,
     resolve_variables,
 )
-from hardpoint.optim.robust import RobustModel, write_robust_summary
+from hardpoint.optim.robust import RobustModel, describe_tolerances, write_robust_summary
 from hardpoint.optim.summary import OptimizationSummary
 from hardpoint.pipeline.options import OptimizeOptions
 from hardpoint.pipeline.sensitivity import (
@@ -54,6 +56,10 @@ OPTIMIZE_FILES = ("pareto.csv", "pareto.png", "chosen.toml", "chosen.sub", "summ
                   "camber.png", "toe.png", "history.png")
 """Files written into the output folder (and ``checkpoint.pkl``)."""
 
+BUILD_READY_FILES = ("nominal.toml", "nominal.sub", "build_ready.json")
+"""Written beside them by the build-ready stage: the on-paper optimum and the judgement of
+both designs (``chosen.toml`` is then the build-ready design)."""
+
 
 @dataclass(frozen=True, eq=False)
 class OptimizeRun:
@@ -65,7 +71,12 @@ class OptimizeRun:
     summary : OptimizationSummary
         Written as ``summary.json``.
     chosen : Corner
-        The chosen design, named ``<corner>-optimised`` (written as ``chosen.toml``).
+        The delivered design, named ``<corner>-optimised`` (written as ``chosen.toml``):
+        the build-ready design, or the on-paper optimum when the stage is off.
+    nominal : Corner
+        The on-paper optimum of the search (``nominal.toml`` when the stage ran).
+    build_ready : BuildReadySummary or None
+        The build-ready stage (``build_ready.json``), None when it did not run.
     before, after : Sweep
         Exact sweeps of the baseline and of the chosen design.
     wear : WearComparison
@@ -82,6 +93,8 @@ class OptimizeRun:
     wear: WearComparison
     space: DesignSpace
     files: tuple[Path, ...]
+    nominal: Corner | None = None
+    build_ready: BuildReadySummary | None = None
 
 
 def optimization_space(corner: Corner, options: OptimizeOptions, out: Path,
@@ -218,18 +231,35 @@ def run_optimize(corner: Corner, options: OptimizeOptions, out: str | Path, *,
                             on_generation=on_generation),
         model_id=model_id, restarts=options.restarts,
         feasibility_starts=0 if options.robust is not None else options.feasibility_starts,
-        tolerance=options.tolerance,
+        tolerance=options.tolerance, decision=options.decision,
         # a screened set may be widened when it cannot meet the constraints; a user's
         # own list of variables is kept as given
         extend_variables=options.variables.strip() == "selected")
 
-    chosen = result.chosen_corner
+    nominal = result.chosen_corner.with_points(result.chosen_corner.points,
+                                               name=f"{corner.name}-nominal")
+    nominal = nominal.with_baseline(corner)
+    br_summary: BuildReadySummary | None = None
+    delivered = result
+    if options.build_ready is not None and options.robust is None and result.any_feasible:
+        log(f"  build-ready: yield >= {100 * options.build_ready.min_yield:g} % of corners "
+            f"built to {describe_tolerances(tolerances_of(corner))}, "
+            f"{options.build_ready.alignment}, drawing grid "
+            f"{options.build_ready.drawing_resolution_mm:g} mm")
+        br = build_ready(result, options.build_ready, tolerances=tolerances_of(corner),
+                         travel_mm=travel)
+        br_summary = BuildReadySummary.of(br, result.on_bound)
+        delivered = delivered_result(result, br)
+    elif options.build_ready is not None and options.robust is None:
+        log("  build-ready: skipped (no feasible design to start from)")
+    chosen = delivered.chosen_corner
     chosen = chosen.with_points(chosen.points, name=f"{corner.name}-optimised")
+    chosen = chosen.with_baseline(corner)
     before, after = sweep(corner, travel), sweep(chosen, travel)
     tyre = TyreModel.from_corner(corner)
     wear = compare(wear_of_sweep(before, tyre, name=corner.name),
                    wear_of_sweep(after, tyre, name=chosen.name))
-    summary = OptimizationSummary.of(result, before, after, wear, tyre.assumptions,
+    summary = OptimizationSummary.of(delivered, before, after, wear, tyre.assumptions,
                                      variables_note, surrogate_note)
     with atomic_path(folder / "pareto.csv") as tmp:
         result.to_frame().to_csv(tmp, index=False)  # shortest exact repr of each float
@@ -245,5 +275,14 @@ def run_optimize(corner: Corner, options: OptimizeOptions, out: str | Path, *,
     if isinstance(exact, RobustModel):
         write_robust_summary(exact, result, folder)
         extra = ("robust.json",)
+    if br_summary is not None:
+        dump(nominal, folder / "nominal.toml")
+        write_beside(folder / "nominal.toml", ".sub")
+        br_summary.save(folder / "build_ready.json")
+        extra = (*extra, *BUILD_READY_FILES)
+    else:
+        for name in BUILD_READY_FILES:  # a rerun without the stage: no stale judgement
+            (folder / name).unlink(missing_ok=True)
     files = tuple(folder / n for n in (*OPTIMIZE_FILES, CHECKPOINT_NAME, *extra))
-    return OptimizeRun(result, summary, chosen, before, after, wear, space, files)
+    return OptimizeRun(result, summary, chosen, before, after, wear, space, files,
+                       nominal=nominal, build_ready=br_summary)

@@ -36,6 +36,7 @@ from hardpoint.optim.constraints import (
     Tolerance,
     used_responses,
 )
+from hardpoint.optim.build_ready import BuildReadySettings
 from hardpoint.optim.robust import RobustSettings
 
 SCREEN_BY: tuple[str, ...] = used_responses(d.OBJECTIVES, DEFAULT_CONSTRAINTS)
@@ -220,6 +221,11 @@ class OptimizeOptions:
     a constraint or objective uses one."""
     robust: RobustSettings | None = None
     """Judge every design over common tolerance samples (``optimize --robust``)."""
+    build_ready: BuildReadySettings | None = field(default_factory=BuildReadySettings)
+    """Deliver the build-ready design (``chosen.toml``) beside the on-paper optimum
+    (``nominal.toml``); None delivers the on-paper optimum (``build_ready = false``)."""
+    decision: str = d.DECISION
+    """How the compromise is picked: ``"literal"`` weights in degrees, or ``"scaled"``."""
 
     @property
     def screen_by(self) -> tuple[str, ...]:
@@ -245,6 +251,9 @@ class OptimizeOptions:
             if isinstance(value, bool) or not isinstance(value, int) or value < least:
                 raise InputError("command line", f"--{key.replace('_', '-')}", value,
                                  f"must be an integer >= {least}")
+        if self.decision not in d.DECISIONS:
+            raise InputError("options", "decision", self.decision,
+                             f"expected one of {', '.join(d.DECISIONS)}")
         if self.mode not in d.OPTIMIZATION_MODES:
             raise InputError("options", "mode", self.mode,
                              f"expected one of {', '.join(d.OPTIMIZATION_MODES)}")

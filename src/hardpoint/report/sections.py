@@ -70,6 +70,7 @@ PASSAGE = ("Wear work per contact passage W = 2a·E': the friction work done in 
 GUARD_DESCRIPTIONS = {
     "caster_range_deg": "caster range over the stroke (guard), deg",
     "kpi_range_deg": "KPI range over the stroke (guard), deg",
+    "recession_range_mm": "wheel recession: fore-aft wheel-centre range (guard), mm",
     "trail_min_mm": "smallest mechanical trail over the stroke (guard), mm",
     "scrub_change_max_mm": "largest scrub-radius change over the stroke (guard), mm",
     "W": "wear work, mean over the stroke, N·mm per contact passage",

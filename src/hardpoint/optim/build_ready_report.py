@@ -1,0 +1,253 @@
+"""``build_ready.json``: the build-ready design beside the on-paper optimum and the
+baseline, each judged as built (:class:`BuildReadySummary`, a typed document)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from hardpoint.io.documents import Document, Fields, finite_or_none
+from hardpoint.names import variable_index
+from hardpoint.optim.build_ready import BuildReadyResult
+from hardpoint.optim.robust import describe_tolerances
+
+BUILD_READY_KIND = "hardpoint.build_ready"
+BUILD_READY_VERSION = 1
+
+DESIGNS = ("baseline", "nominal", "delivered")
+"""The three designs of the document, in table order."""
+
+NARROW_SIGMA = 1.0
+"""A constraint whose margin is below this many sigma of its build scatter is counted as
+near its limit."""
+
+
+def _num(f: Fields, key: str) -> float:
+    v = f.number(key)
+    return math.nan if v is None else float(v)
+
+
+@dataclass(frozen=True)
+class Judgement:
+    """One design as drawn and as built.
+
+    Attributes
+    ----------
+    name : str
+    objectives : dict of str to float
+        Each objective expression -> value (deg).
+    weighted : float
+        The decision's weighted objective ``sum_j w_j f_j`` (deg).
+    responses : dict of str to float or None
+        Every exact response of the drawing.
+    margins : dict of str to float
+        Signed margin of each constraint (its unit): positive inside.
+    yield_value, yield_low, yield_high : float
+        Share of the fresh built corners meeting every constraint, with its exact 95 %
+        interval.
+    passed, n : int
+    per_constraint : dict of str to float
+        Share of built corners meeting each constraint on its own.
+    on_bound : tuple of str
+        Coordinates on their box (``"<point>.<axis> (lower|upper)"``).
+    """
+
+    name: str
+    objectives: dict[str, float]
+    weighted: float
+    responses: dict[str, float | None]
+    margins: dict[str, float]
+    yield_value: float
+    yield_low: float
+    yield_high: float
+    passed: int
+    n: int
+    per_constraint: dict[str, float]
+    on_bound: tuple[str, ...]
+
+    def near_limits(self, sigma: dict[str, float], within: float = NARROW_SIGMA
+                    ) -> tuple[str, ...]:
+        """Constraints whose margin is less than ``within`` sigma of their build scatter."""
+        return tuple(k for k, m in self.margins.items()
+                     if k in sigma and m < within * sigma[k])
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"name": self.name, "objectives": self.objectives, "weighted": self.weighted,
+                "responses": self.responses, "margins": self.margins,
+                "yield": {"value": self.yield_value, "ci_low": self.yield_low,
+                          "ci_high": self.yield_high, "passed": self.passed, "n": self.n,
+                          "per_constraint": self.per_constraint},
+                "on_bound": list(self.on_bound)}
+
+    @classmethod
+    def from_fields(cls, f: Fields) -> Judgement:
+        y = f.sub("yield")
+        return cls(f.text("name"), {k: _num(f.sub("objectives"), k)
+                                    for k in f.table("objectives")},
+                   f.real("weighted"),
+                   {k: f.sub("responses").number(k) for k in f.table("responses")},
+                   {k: _num(f.sub("margins"), k) for k in f.table("margins")},
+                   y.real("value"), y.real("ci_low"), y.real("ci_high"), y.integer("passed"),
+                   y.integer("n"), {k: y.sub("per_constraint").real(k)
+                                    for k in y.table("per_constraint")},
+                   f.texts("on_bound"))
+
+
+@dataclass(frozen=True)
+class BuildReadySummary(Document):
+    """The document ``build_ready.json``.
+
+    Attributes
+    ----------
+    met : bool
+        Whether the delivered design meets the yield target (on the search's samples).
+    min_yield : float
+    alignment : str
+    tolerances : str
+        The tolerances in words.
+    drawing_resolution_mm : float
+    samples, check_samples, seed : int
+    k : float
+        The constraint shift of the delivered design, in sigma of each one's build scatter.
+    variables : tuple of str
+        The variables of the delivered design.
+    widened : tuple of str
+        Those freed because the search's variables could not reach the target.
+    sigma : dict of str to float
+        Build scatter (standard deviation) of each constraint at the delivered design.
+    designs : dict of str to Judgement
+        ``"baseline"``, ``"nominal"`` (the on-paper optimum), ``"delivered"``.
+    steps : tuple of dict
+        The shifted solves: k, variables, feasible, yield, objectives.
+    shares : dict of str to dict of str to float
+        Tolerance allocation: each constraint's largest variance shares.
+    tightenings : tuple of dict
+        Tolerances halved and the yield after each (coordinate, from_mm, to_mm, yield,
+        ci_low, ci_high).
+    notes : tuple of str
+    elapsed_s : float
+    """
+
+    met: bool
+    min_yield: float
+    alignment: str
+    tolerances: str
+    drawing_resolution_mm: float
+    samples: int
+    check_samples: int
+    seed: int
+    k: float
+    variables: tuple[str, ...]
+    widened: tuple[str, ...]
+    sigma: dict[str, float]
+    designs: dict[str, Judgement]
+    steps: tuple[dict[str, Any], ...]
+    shares: dict[str, dict[str, float]]
+    tightenings: tuple[dict[str, Any], ...]
+    notes: tuple[str, ...]
+    elapsed_s: float
+
+    KIND: ClassVar[str] = BUILD_READY_KIND
+    VERSION: ClassVar[int] = BUILD_READY_VERSION
+
+    @classmethod
+    def of(cls, br: BuildReadyResult, nominal_on_bound: tuple[str, ...]) -> BuildReadySummary:
+        """Summarise a build-ready stage (``nominal_on_bound``: the search's own list)."""
+        checks = {"baseline": br.baseline_check, "nominal": br.nominal_check,
+                  "delivered": br.delivered_check}
+        names = {"baseline": br.baseline.name, "nominal": br.nominal.name,
+                 "delivered": br.best.name}
+        space = br.space
+        pts = np.asarray(br.best.points)
+        delivered_on_bound = []
+        for v, lo, hi in zip(space.variables, space.lower_mm, space.upper_mm, strict=True):
+            x = float(pts[variable_index(v)])
+            if x <= lo + 1e-6:
+                delivered_on_bound.append(f"{v} (lower)")
+            elif x >= hi - 1e-6:
+                delivered_on_bound.append(f"{v} (upper)")
+        on_bound = {"baseline": (), "nominal": nominal_on_bound,
+                    "delivered": tuple(delivered_on_bound)}
+        designs = {}
+        w = np.asarray(br.weights)
+        for which in DESIGNS:
+            y = checks[which]
+            assert y is not None
+            F = br.objectives(which)
+            designs[which] = Judgement(
+                names[which], dict(zip(br.objective_expressions, F, strict=True)),
+                float(np.dot(F, w)),
+                {k: finite_or_none(v) for k, v in br.responses(which).items()},
+                br.margins(which), y.value, y.low, y.high, y.passed, y.n,
+                dict(y.per_constraint), on_bound[which])
+        a = br.allocation
+        return cls(
+            met=br.met, min_yield=br.settings.min_yield, alignment=br.settings.alignment,
+            tolerances=describe_tolerances(br.tolerances),
+            drawing_resolution_mm=br.settings.drawing_resolution_mm,
+            samples=br.settings.samples, check_samples=br.settings.check_samples,
+            seed=br.settings.seed, k=br.k, variables=space.variables, widened=br.widened,
+            sigma=dict(br.sigma), designs=designs,
+            steps=tuple({"k": st.k, "variables": st.variables, "feasible": st.feasible,
+                         "yield": finite_or_none(st.yield_),
+                         "objectives": [finite_or_none(v) for v in st.objectives],
+                         "capped": list(st.capped)} for st in br.steps),
+            shares={} if a is None else a.shares,
+            tightenings=() if a is None else tuple(
+                {"coordinate": t.coordinate, "from_mm": t.from_mm, "to_mm": t.to_mm,
+                 "yield": t.yield_.value, "ci_low": t.yield_.low, "ci_high": t.yield_.high}
+                for t in a.tightenings),
+            notes=br.notes, elapsed_s=br.elapsed_s)
+
+    def body(self) -> dict[str, Any]:
+        return {
+            "met": self.met, "min_yield": self.min_yield, "alignment": self.alignment,
+            "tolerances": self.tolerances, "drawing_resolution_mm": self.drawing_resolution_mm,
+            "samples": self.samples, "check_samples": self.check_samples, "seed": self.seed,
+            "k_sigma": finite_or_none(self.k), "variables": list(self.variables),
+            "widened": list(self.widened), "sigma": self.sigma,
+            "designs": {k: v.to_dict() for k, v in self.designs.items()},
+            "steps": list(self.steps), "allocation": {
+                "shares": self.shares, "tightenings": list(self.tightenings)},
+            "notes": list(self.notes), "elapsed_s": self.elapsed_s}
+
+    @classmethod
+    def _from_fields(cls, f: Fields) -> BuildReadySummary:
+        alloc = f.sub("allocation")
+        return cls(
+            met=f.boolean("met"), min_yield=f.real("min_yield"), alignment=f.text("alignment"),
+            tolerances=f.text("tolerances"),
+            drawing_resolution_mm=f.real("drawing_resolution_mm"),
+            samples=f.integer("samples"), check_samples=f.integer("check_samples"),
+            seed=f.integer("seed"), k=_num(f, "k_sigma"), variables=f.texts("variables"),
+            widened=f.texts("widened"),
+            sigma={k: f.sub("sigma").real(k) for k in f.table("sigma")},
+            designs={k: Judgement.from_fields(f.sub("designs").sub(k))
+                     for k in f.table("designs")},
+            steps=tuple(dict(r.data) for r in f.rows("steps")),
+            shares={k: {c: alloc.sub("shares").sub(k).real(c)
+                        for c in alloc.sub("shares").table(k)}
+                    for k in alloc.table("shares")},
+            tightenings=tuple(dict(r.data) for r in alloc.rows("tightenings")),
+            notes=f.texts("notes"), elapsed_s=f.real("elapsed_s"))
+
+    def margin_cost(self) -> dict[str, float]:
+        """Delivered minus on-paper value of each objective (positive: the margin cost)."""
+        d, n = self.designs["delivered"].objectives, self.designs["nominal"].objectives
+        return {k: d[k] - n[k] for k in d}
+
+    def headline(self) -> str:
+        """One line on the delivered design's yield and what it cost."""
+        d, n = self.designs["delivered"], self.designs["nominal"]
+        state = "BUILD-READY" if self.met and d.yield_low >= 0.0 else "NOT BUILD-READY"
+        return (f"{state}: yield {100 * d.yield_value:.2f} % "
+                f"[{100 * d.yield_low:.2f}, {100 * d.yield_high:.2f}] of {d.n} built corners "
+                f"({self.alignment}, {self.tolerances}; target {100 * self.min_yield:g} %), "
+                f"on-paper optimum {100 * n.yield_value:.2f} %")
+
+
+__all__ = ["BUILD_READY_KIND", "BUILD_READY_VERSION", "DESIGNS", "BuildReadySummary",
+           "Judgement"]
