@@ -144,10 +144,13 @@ on-paper optimum (``nominal.toml``)."""
 BUILD_READY_MIN_YIELD = 0.99
 """Share of built corners (to the corner's tolerances, aligned) that must meet every
 constraint."""
-BUILD_READY_SAMPLES = 1024
+BUILD_READY_SAMPLES = 2048
 """Common tolerance samples the build-ready search steers by."""
 BUILD_READY_CHECK_SAMPLES = 4096
 """Fresh tolerance samples the delivered and the on-paper design are judged on."""
+ALIGNMENTS: tuple[str, ...] = ("aligned", "built")
+"""How a built corner is judged: aligned after assembly (static camber by a shim, toe by
+the tie rod) or as built, unadjusted."""
 DRAWING_RESOLUTION_MM = 0.001
 """Grid of the delivered coordinates, mm (the resolution of the source's hardpoint table)."""
 

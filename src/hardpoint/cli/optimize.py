@@ -26,10 +26,14 @@ from typing import TYPE_CHECKING
 from hardpoint.cli.common import add_corner_args, add_force_arg, add_space_args, add_travel_arg
 from hardpoint.cli.robust_args import add_robust_args, robust_lines, robust_settings_from_args
 from hardpoint.defaults import (
+    ALIGNMENTS,
     CHECKPOINT_EVERY,
     CONSTRAINT_PROFILE,
     CONSTRAINT_PROFILES,
     CONSTRAINTS,
+    DECISION,
+    DECISIONS,
+    DRAWING_RESOLUTION_MM,
     FEASIBILITY_STARTS,
     GENERATIONS,
     OBJECTIVES,
@@ -45,6 +49,7 @@ from hardpoint.defaults import (
 from hardpoint.errors import InputError
 
 if TYPE_CHECKING:
+    from hardpoint.optim.build_ready_report import BuildReadySummary
     from hardpoint.optim.nsga2 import GenerationRecord
     from hardpoint.optim.optimize import OptimizationResult
     from hardpoint.pipeline.optimize import OptimizeRun
@@ -95,8 +100,22 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                         "e.g. W (the wear work) or Cx-Cs,Tx-Ts,W "
                         f"(default {','.join(OBJECTIVES)}: camber and toe change)")
     p.add_argument("--weights", default=None, metavar="W1,W2,...",
-                   help="decision weights of the normalised objectives (default 1,1.5 for "
-                        "camber and toe change, 1 each for other objectives)")
+                   help="decision weights of the objectives (default 1,1.5 for camber and "
+                        "toe change, 1 each for other objectives)")
+    p.add_argument("--decision", choices=DECISIONS, default=DECISION,
+                   help="literal: the weights on the objectives in their own units (deg; "
+                        "default); scaled: each objective divided by its baseline-to-floor "
+                        "distance first")
+    p.add_argument("--no-build-ready", action="store_true",
+                   help="deliver the on-paper optimum as chosen.toml (default: the "
+                        "build-ready design, whose built corners meet every constraint with "
+                        "--min-yield; the on-paper optimum is then nominal.toml)")
+    p.add_argument("--drawing-resolution-mm", type=float, default=DRAWING_RESOLUTION_MM,
+                   metavar="MM", help="grid of the delivered coordinates (default "
+                                      f"{DRAWING_RESOLUTION_MM:g} mm)")
+    p.add_argument("--alignment", choices=ALIGNMENTS, default="aligned",
+                   help="built corners aligned after assembly (static camber by a shim, toe "
+                        "by the tie rod; default) or as built, unadjusted")
     p.add_argument("--population", "--pop", type=int, default=POPULATION, metavar="N",
                    help=f"population size (default {POPULATION})")
     p.add_argument("--generations", "--gen", type=int, default=GENERATIONS, metavar="N",
@@ -181,6 +200,7 @@ class _Bar:
 
 def run(args: argparse.Namespace) -> int:
     from hardpoint.cli.common import corner_from_args, space_from_args, travel_from_args
+    from hardpoint.optim.build_ready import BuildReadySettings
     from hardpoint.optim.constraints import Tolerance, configured, parse_bounds, profile
     from hardpoint.pipeline import OptimizeOptions, run_optimize
 
@@ -199,7 +219,10 @@ def run(args: argparse.Namespace) -> int:
         checkpoint_every=args.checkpoint_every, resume=args.resume is not None,
         travel=travel_from_args(args), restarts=args.restarts,
         feasibility_starts=args.feasibility_starts, tolerance=tolerance,
-        robust=robust_settings_from_args(args))
+        robust=robust_settings_from_args(args), decision=args.decision,
+        build_ready=None if args.no_build_ready or args.robust else BuildReadySettings(
+            min_yield=args.min_yield, drawing_resolution_mm=args.drawing_resolution_mm,
+            alignment=args.alignment, seed=args.seed))
     out: Path = args.out if args.out is not None else (args.resume or Path(DEFAULT_OUT))
     bar = _Bar(options.generations * options.restarts, enabled=not args.no_progress)
     executor = None
@@ -241,6 +264,40 @@ def search_lines(result: OptimizationResult) -> list[str]:
         for step in result.next_steps[:5]:
             verdict = "feasible" if step.feasible else "still infeasible"
             lines.append(f"  {step.text}: {verdict} (largest g {step.best_max_g:+.4g})")
+    return lines
+
+
+def build_ready_lines(br: BuildReadySummary) -> list[str]:
+    """The build-ready design beside the on-paper optimum: objectives, wear, yield, the
+    constraints near their limits and the tolerances to tighten."""
+    b, n, d = (br.designs[k] for k in ("baseline", "nominal", "delivered"))
+    lines = [br.headline()]
+    width = max(len(k) for k in (*d.objectives, "wear work W, N·mm"))
+    lines.append(f"{'':<{width}}  {'baseline':>10}  {'on paper':>10}  {'delivered':>10}")
+    for key in d.objectives:
+        lines.append(f"{key:<{width}}  {b.objectives[key]:>10.4f}  {n.objectives[key]:>10.4f}  "
+                     f"{d.objectives[key]:>10.4f}")
+    for label, key in (("wear work W, N·mm", "W"), ("recession, mm", "recession_range_mm")):
+        vals = [x.responses.get(key) for x in (b, n, d)]
+        lines.append(f"{label:<{width}}  " + "  ".join(
+            f"{'n/a' if v is None else f'{v:.2f}':>10}" for v in vals))
+    lines.append(f"{'yield, %':<{width}}  " + "  ".join(
+        f"{100 * x.yield_value:>10.2f}" for x in (b, n, d)))
+    near_n = n.near_limits(br.sigma)
+    near_d = d.near_limits(br.sigma)
+    lines.append(f"within 1 sigma of a limit: on paper {len(near_n)} "
+                 f"({', '.join(near_n) or 'none'}), delivered {len(near_d)} "
+                 f"({', '.join(near_d) or 'none'}); on a bound: on paper {len(n.on_bound)}, "
+                 f"delivered {len(d.on_bound)} of {len(br.variables)} coordinates")
+    cost = br.margin_cost()
+    lines.append("the margin cost: " + ", ".join(f"{k} {v:+.4f}" for k, v in cost.items())
+                 + f" deg against the on-paper optimum (k = {br.k:.2f} sigma)")
+    for note in br.notes:
+        lines.append(f"note: {note}")
+    for t in br.tightenings:
+        lines.append(f"tighten {t['coordinate']} from ±{t['from_mm']:g} to ±{t['to_mm']:g} "
+                     f"mm: yield {100 * t['yield']:.2f} % [{100 * t['ci_low']:.2f}, "
+                     f"{100 * t['ci_high']:.2f}]")
     return lines
 
 
@@ -287,12 +344,20 @@ def show(done: OptimizeRun, options: OptimizeOptions) -> None:
         m = float("nan") if margin is None else float(margin)
         lines.append(f"{text:<{width}}  {b:>10.4f}  {c:>10.4f}  {m:>+11.6f}  "
                      f"{'yes' if rc.satisfied else 'NO'}")
-    name, margin, unit = result.worst_margin
-    lines.append(f"worst margin: {name} {margin:+.6g} {unit} (met within "
-                 f"{result.tolerance.deg:g} deg / {result.tolerance.mm:g} mm)")
-    if result.on_bound:
-        lines.append(f"on a bound: {', '.join(result.on_bound)}")
+    facts = summary.search
+    if facts is not None:
+        worst = facts.worst_margin
+        lines.append(f"worst margin: {worst.get('name')} {float(worst.get('margin', 0.0)):+.6g} "
+                     f"{worst.get('unit')} (met within {result.tolerance.deg:g} deg / "
+                     f"{result.tolerance.mm:g} mm)")
+        if facts.on_bound:
+            lines.append(f"on a bound: {', '.join(facts.on_bound)}")
     print("\n".join(lines))
+    if done.build_ready is not None:
+        print("\n".join(build_ready_lines(done.build_ready)))
+    elif options.build_ready is None and options.robust is None:
+        print("build-ready stage off (--no-build-ready): chosen.toml is the on-paper optimum; "
+              "check its yield with hardpoint tolerance")
     if result.surrogate_error is not None:
         print("surrogate - exact over the Pareto designs (max |error|, rms):")
         for r, e in result.surrogate_error.items():

@@ -47,7 +47,7 @@ from hardpoint.errors import InputError
 if TYPE_CHECKING:  # the numerical libraries load when the command runs, not for --help
     import numpy as np
 
-    from hardpoint.corner import Tolerances
+    from hardpoint.corner import Corner, Tolerances
     from hardpoint.doe.tolerance import ToleranceResult
     from hardpoint.optim.constraints import ConstraintSet
 
@@ -74,6 +74,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     p.add_argument("--method", choices=TOLERANCE_METHODS, default=TOLERANCE_METHOD,
                    help="contributions: regression on the samples (default) or Sobol indices "
                         "(SALib, Saltelli design)")
+    p.add_argument("--baseline", default=None, metavar="FILE|PRESET",
+                   help="the corner the design was optimised from, a corner file or a "
+                        "preset name: Km and the scrub guard are measured against it "
+                        "(default: the file's [baseline] table, which optimize writes into "
+                        "chosen.toml and nominal.toml; else the design itself)")
     p.add_argument("--tolerance-mm", type=float, default=None, metavar="MM",
                    help="uniform ±MM on every coordinate, instead of the file's [tolerances] "
                         f"(default when the file has none: {MANUFACTURING_TOLERANCE_MM:g})")
@@ -94,6 +99,25 @@ def constraints_from_args(args: argparse.Namespace) -> ConstraintSet:
 
     bounds = [parse_bounds(item) for item in args.constraint]
     return configured(DEFAULT_CONSTRAINTS, bounds=bounds, remove=args.no_constraint)
+
+
+def _reference(args: argparse.Namespace, corner: Corner) -> tuple[Corner, str]:
+    """The baseline Km and the scrub guard are measured against, and a line saying which."""
+    if args.baseline is not None:
+        from hardpoint.io import read_corner
+        from hardpoint.io.corner_file import is_preset, load_preset
+
+        text = str(args.baseline)
+        base = load_preset(text) if is_preset(text) else read_corner(text)
+        return (corner.reference().with_points(base.points, name=base.name),
+                f"Km and the scrub guard measured against {base.name} (--baseline {text})")
+    if corner.baseline_points is not None:
+        ref = corner.reference()
+        return ref, (f"Km and the scrub guard measured against {ref.name}, the baseline "
+                     "recorded in the file's [baseline] table")
+    return corner, ("note: the file records no [baseline]; Km and the scrub guard are "
+                    "measured against the design itself (give --baseline FILE|PRESET for the "
+                    "corner it was optimised from)")
 
 
 def _tolerances(args: argparse.Namespace, file_tolerances: Tolerances | None
@@ -188,6 +212,7 @@ def run(args: argparse.Namespace) -> int:
 
     start = time.perf_counter()
     corner = corner_from_args(args)
+    reference, reference_note = _reference(args, corner)
     tolerances, where = _tolerances(args, corner.tolerances)
     constraints = constraints_from_args(args)
     travel = parse_travel(args.travel)
@@ -197,6 +222,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"{corner.name}: tolerance Monte Carlo, {len(tolerances.coordinates)} toleranced "
           f"coordinates ({where}), {args.method} contributions, seed {args.seed}, "
           f"{executor.description}")
+    print(f"  {reference_note}")
     progress = Progress(TextColumn("[bold]samples"), BarColumn(), MofNCompleteColumn(),
                         TimeElapsedColumn(), console=Console(stderr=True),
                         disable=args.no_progress or not sys.stderr.isatty())
@@ -210,7 +236,8 @@ def run(args: argparse.Namespace) -> int:
             result = run_tolerance(corner, tolerances, n_samples=args.samples, seed=args.seed,
                                    sampler=args.sampler, method=args.method,
                                    constraints=constraints, travel_mm=travel,
-                                   executor=executor, on_progress=on_progress)
+                                   executor=executor, on_progress=on_progress,
+                                   reference=reference)
     finally:
         executor.close()
     write_outputs(result, args.out)

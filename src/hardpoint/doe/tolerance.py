@@ -224,6 +224,8 @@ class SampleEvaluator:
     tolerances: Tolerances
     travel_mm: FloatArray | None = None
     band_samples: int = BAND_SAMPLES
+    reference: Corner | None = None
+    """The baseline Km and the scrub guard are measured against (default ``corner``)."""
 
     def __call__(self, chunk: FloatArray) -> dict[str, npt.NDArray[Any]]:
         return in_batches(self._batch, chunk, SUB_BATCH)
@@ -231,7 +233,7 @@ class SampleEvaluator:
     def _batch(self, chunk: FloatArray) -> dict[str, npt.NDArray[Any]]:
         index, offsets = chunk[:, 0], chunk[:, 1:]
         pts = apply_offsets(self.corner, self.tolerances, offsets)
-        out = _BuiltCorners(self.corner, self.travel_mm, curves=True)(pts)
+        out = _BuiltCorners(self.reference or self.corner, self.travel_mm, curves=True)(pts)
         band = index < self.band_samples
         out["camber_deg"] = out["camber_deg"][band]
         out["toe_deg"] = out["toe_deg"][band]
@@ -241,12 +243,14 @@ class SampleEvaluator:
 def evaluate_samples(corner: Corner, tolerances: Tolerances, offsets: FloatArray,
                      executor: Executor | None = None, *, travel_mm: npt.ArrayLike | None = None,
                      band_samples: int = BAND_SAMPLES,
-                     on_progress: Callable[[int], None] | None = None
+                     on_progress: Callable[[int], None] | None = None,
+                     reference: Corner | None = None,
                      ) -> tuple[dict[str, npt.NDArray[Any]], ChunkPlan]:
-    """Solve every sample (offsets (n, d) mm) in chunks on ``executor`` (default here)."""
+    """Solve every sample (offsets (n, d) mm) in chunks on ``executor`` (default here);
+    Km and the scrub guard against ``reference`` (default ``corner``)."""
     travel = None if travel_mm is None else np.asarray(travel_mm, dtype=np.float64)
     items = np.column_stack([np.arange(offsets.shape[0], dtype=np.float64), offsets])
-    function = SampleEvaluator(corner, tolerances, travel, band_samples)
+    function = SampleEvaluator(corner, tolerances, travel, band_samples, reference)
     parts, plan = run_chunked(function, items, executor or InProcessExecutor(),
                               on_progress=on_progress)
     return concatenate(parts), plan
@@ -572,13 +576,18 @@ def run_tolerance(
     executor: Executor | None = None,
     band_samples: int = BAND_SAMPLES,
     on_progress: Callable[[int, int], None] | None = None,
+    reference: Corner | None = None,
 ) -> ToleranceResult:
     """Monte Carlo study of the manufacturing tolerances of ``corner``.
 
     Parameters
     ----------
     corner : Corner
-        The nominal design (Km is measured against its KPI).
+        The nominal design.
+    reference : Corner, optional
+        The baseline the design was optimised from: Km and the scrub guard are measured
+        against it (default ``corner.reference()``: the recorded ``[baseline]``, else the
+        design itself).
     tolerances : Tolerances or None
         Default: ``corner.tolerances``, or uniform +/- :data:`DEFAULT_TOLERANCE_MM`.
     n_samples : int
@@ -627,8 +636,10 @@ def run_tolerance(
     offsets = offsets_from_unit(tol, u)
     total = offsets.shape[0]
     progress = None if on_progress is None else (lambda done: on_progress(done, total))
+    ref = reference if reference is not None else corner.reference()
     values, plan = evaluate_samples(corner, tol, offsets, executor, travel_mm=travel_mm,
-                                    band_samples=band_samples, on_progress=progress)
+                                    band_samples=band_samples, on_progress=progress,
+                                    reference=ref)
     responses = {r: values[r] for r in RESPONSES}
     ok = values["ok"]
     failure = tuple(values["failure"].tolist())
@@ -636,7 +647,7 @@ def run_tolerance(
 
     from hardpoint.kinematics.responses import evaluate_points
 
-    nominal_r, nominal_sweep = evaluate_points(corner, corner.points[None], travel_mm,
+    nominal_r, nominal_sweep = evaluate_points(ref, corner.points[None], travel_mm,
                                                names=RESPONSES)
     if method == "sobol":
         contributions = sobol_contributions(responses, ok, coords, seed)

@@ -81,7 +81,17 @@ population = 100
 generations = 200
 seed = 1
 weights = [1.0, 1.5]          # camber, toe: the compromise minimises the weighted sum of the
-                              # normalised objectives
+                              # objectives in degrees (toe, which drives wear, counts more)
+decision = "literal"          # literal: weights on the objectives in their own units;
+                              # scaled: each objective divided by its baseline-to-floor distance
+build_ready = true            # deliver the build-ready design (optimize/chosen.toml): its
+                              # corners, built to the corner's [tolerances] (default +/-0.5 mm)
+                              # and aligned, meet every constraint with min_yield; the on-paper
+                              # optimum is optimize/nominal.toml (false: deliver that one)
+min_yield = 0.99              # share of built corners that must meet every constraint
+drawing_resolution_mm = 0.001 # grid of the delivered coordinates, mm
+alignment = "aligned"         # aligned: static camber and toe set after assembly (shim, tie
+                              # rod); built: no adjustment
 checkpoint_every = 10         # generations between checkpoints
 restarts = 2                  # independent NSGA-II runs (seeds seed, seed + 1, ...), merged
 feasibility_starts = 8        # starts of the feasibility stage before NSGA-II (0: skip it)
@@ -140,7 +150,8 @@ _SECTIONS: dict[str, tuple[str, ...]] = {
     "objectives": ("camber", "toe", "expressions"),
     "optimization": ("mode", "variables", "population", "generations", "seed", "weights",
                      "checkpoint_every", "restarts", "feasibility_starts", "tolerance_deg",
-                     "tolerance_mm", "robust"),
+                     "tolerance_mm", "robust", "decision", "build_ready", "min_yield",
+                     "drawing_resolution_mm", "alignment"),
     "constraints": (),  # free names
     "steered": ("rack_mm", "travel_mm"),
     "drive": ("enabled", "terrain_preset", "speed_kmh", "distance_km", "seeds"),
@@ -291,6 +302,11 @@ class StudySettings:
     feasibility_starts: int = d.FEASIBILITY_STARTS
     tolerance_deg: float = d.TOLERANCE_DEG
     tolerance_mm: float = d.TOLERANCE_MM
+    decision: str = d.DECISION
+    build_ready: bool = d.BUILD_READY
+    min_yield: float = d.BUILD_READY_MIN_YIELD
+    drawing_resolution_mm: float = d.DRAWING_RESOLUTION_MM
+    alignment: str = "aligned"
 
     @property
     def objectives(self) -> tuple[str, ...]:
@@ -673,6 +689,13 @@ def parse(data: dict[str, Any], source: str = "<study>", base: Path | None = Non
                                      d.FEASIBILITY_STARTS, low=0),
         tolerance_deg=r.number("optimization", "tolerance_deg", d.TOLERANCE_DEG, low=0.0),
         tolerance_mm=r.number("optimization", "tolerance_mm", d.TOLERANCE_MM, low=0.0),
+        decision=r.choice("optimization", "decision", d.DECISION, d.DECISIONS),
+        build_ready=r.boolean("optimization", "build_ready", d.BUILD_READY),
+        min_yield=r.number("optimization", "min_yield", d.BUILD_READY_MIN_YIELD, low=0.0,
+                           strict_low=True, high=1.0),
+        drawing_resolution_mm=r.number("optimization", "drawing_resolution_mm",
+                                       d.DRAWING_RESOLUTION_MM, low=1e-9, high=10.0),
+        alignment=r.choice("optimization", "alignment", "aligned", ("aligned", "built")),
         steered_rack_mm=_steered_rack(r),
         steered_travel_mm=_steered_travel(r),
         robust=_robust(r),

@@ -17,7 +17,8 @@ constraint shifts taken from common tolerance samples:
    (:func:`~hardpoint.optim.feasibility.improve`). Repeat once with the scatter at the
    new design (the SORA update).
 3. Round the design to the drawing grid (``drawing_resolution_mm``) and measure its yield
-   on the S samples. ``k`` starts at ``Phi^-1(1 - (1 - min_yield) / m)`` for the m
+   on the S samples; it must reach :func:`aim_yield` (the target plus the sampling margin
+   of the fresh check). ``k`` starts at ``Phi^-1(1 - (1 - min_yield) / m)`` for the m
    constraint bounds within three sigma of their limits at the on-paper optimum (a
    Bonferroni split of the allowed failures), and is raised until the yield meets the
    target, then bisected down while it still does.
@@ -76,7 +77,7 @@ FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 
 Alignment = Literal["aligned", "built"]
-ALIGNMENTS: tuple[Alignment, ...] = ("aligned", "built")
+ALIGNMENTS: tuple[str, ...] = defaults.ALIGNMENTS
 
 KNUCKLE_POINTS: tuple[str, ...] = ("lca_outer", "uca_outer", "tierod_outer", "wheel_center")
 """The points fixed in the knuckle, whose best-fit rotation turns the spin axis as built."""
@@ -601,6 +602,7 @@ def build_ready(result: OptimizationResult, settings: BuildReadySettings | None 
     sigma0 = search.scatter(nominal_points, constraints)
     k0 = float(_normal_ppf(1.0 - (1.0 - s.min_yield) / _near(result, constraints, sigma0)))
     k0 = max(k0, float(_normal_ppf(s.min_yield)) if s.min_yield < 1.0 else k0)
+    aim = aim_yield(s.min_yield, s.samples, s.check_samples)
 
     steps: list[BuildReadyStep] = []
     notes: list[str] = []
@@ -637,7 +639,7 @@ def build_ready(result: OptimizationResult, settings: BuildReadySettings | None 
             got = attempt(k)
             if got is not None and got[1] > best_yield:
                 best_points, best_yield = got
-            if got is not None and got[1] >= s.min_yield:
+            if got is not None and got[1] >= aim:
                 hi = k
                 found[k] = got
                 break
@@ -662,7 +664,7 @@ def build_ready(result: OptimizationResult, settings: BuildReadySettings | None 
             if hi - low < 0.05:
                 break
             got = attempt(mid)
-            if got is not None and got[1] >= s.min_yield:
+            if got is not None and got[1] >= aim:
                 hi = mid
                 found[mid] = got
             else:
@@ -702,6 +704,18 @@ def build_ready(result: OptimizationResult, settings: BuildReadySettings | None 
         allocation=allocation,
         baseline_check=check.judge(base_points, constraints),
         baseline_responses={k: float(v[0]) for k, v in exact_responses(base_points).items()})
+
+
+def aim_yield(min_yield: float, samples: int, check_samples: int) -> float:
+    """The yield the search aims at over its samples: ``min_yield`` plus the one-sided 95 %
+    sampling margin of the difference between the search's and the fresh check's estimate,
+    so that the fresh check meets the target about 19 times in 20.
+
+    >>> round(aim_yield(0.99, 2048, 4096), 4)
+    0.9944
+    """
+    spread = math.sqrt(min_yield * (1.0 - min_yield) * (1.0 / samples + 1.0 / check_samples))
+    return min(1.0, min_yield + 1.6448536269514722 * spread)
 
 
 def tolerances_of(corner: Corner) -> Tolerances:

@@ -29,6 +29,7 @@ from hardpoint.io.checks import (
 )
 from hardpoint.io.study_file import DriveSettings
 from hardpoint.names import RESPONSES, STEERED_RESPONSES
+from hardpoint.optim.build_ready import BuildReadySettings
 from hardpoint.optim.constraints import (
     DEFAULT_CONSTRAINTS,
     DEFAULT_TOLERANCE,
@@ -36,7 +37,6 @@ from hardpoint.optim.constraints import (
     Tolerance,
     used_responses,
 )
-from hardpoint.optim.build_ready import BuildReadySettings
 from hardpoint.optim.robust import RobustSettings
 
 SCREEN_BY: tuple[str, ...] = used_responses(d.OBJECTIVES, DEFAULT_CONSTRAINTS)

@@ -37,6 +37,7 @@ from hardpoint.errors import HardpointError
 from hardpoint.executor import Executor
 from hardpoint.io.corner_file import load as load_corner
 from hardpoint.io.study_file import ROBUST_STAGE, StudySettings
+from hardpoint.optim.build_ready import BuildReadySettings
 from hardpoint.optim.constraints import (
     DEFAULT_CONSTRAINTS,
     ConstraintSet,
@@ -164,7 +165,11 @@ def study_stages(settings: StudySettings, out: str | Path, *,
             tolerance=Tolerance(deg=s.tolerance_deg, mm=s.tolerance_mm),
             steered=None if s.steered_rack_mm is None else SteerGuards(
                 s.steered_rack_mm, s.steered_travel_mm),
-            robust=robust)
+            robust=robust, decision=s.decision,
+            build_ready=BuildReadySettings(
+                min_yield=s.min_yield, drawing_resolution_mm=s.drawing_resolution_mm,
+                alignment="built" if s.alignment == "built" else "aligned", seed=s.seed)
+            if s.build_ready and robust is None else None)
 
     for mode, name in (("exact", "optimize"), ("surrogate", "optimize_surrogate")):
         if s.optimization_mode in (mode, "both"):

@@ -12,6 +12,7 @@ drive and analyses sections, then the settings appendix.
 
 from __future__ import annotations
 
+import math
 import platform
 import time
 from collections.abc import Sequence
@@ -177,6 +178,25 @@ def outcome_lines(settings: StudySettings, out: Path, report_path: Path) -> list
             if worst.satisfied else "NOT met"
         lines.append(f"worst constraint margin: {worst.name} {worst.margin:+.4f} {worst.unit} "
                      f"({met})")
+    br_path = out / settings.chosen_stage / "build_ready.json"
+    if br_path.is_file():
+        from hardpoint.optim.build_ready_report import BuildReadySummary
+
+        br = BuildReadySummary.load(br_path)
+        d, n = br.designs["delivered"], br.designs["nominal"]
+        lines.append(br.headline())
+        lines.append("  on paper (nominal.toml): " + ", ".join(
+            f"{k} {v:.4f}" for k, v in n.objectives.items())
+            + f" deg, W {n.responses.get('W') or math.nan:.1f} N·mm, "
+            f"{len(n.near_limits(br.sigma))} constraints within 1 sigma of a limit")
+        lines.append("  delivered (chosen.toml): " + ", ".join(
+            f"{k} {v:.4f}" for k, v in d.objectives.items())
+            + f" deg, W {d.responses.get('W') or math.nan:.1f} N·mm, "
+            f"{len(d.near_limits(br.sigma))} within 1 sigma")
+        for t in br.tightenings[:1]:
+            lines.append(f"  to widen the margin: tighten {t['coordinate']} from "
+                         f"±{t['from_mm']:g} to ±{t['to_mm']:g} mm (yield "
+                         f"{100 * t['yield']:.2f} %)")
     lines.append(f"report: {report_path}")
     return lines
 
