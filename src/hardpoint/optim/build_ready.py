@@ -47,10 +47,10 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from decimal import Decimal
-from typing import Literal
+from typing import Literal, TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -634,20 +634,13 @@ def build_ready(result: OptimizationResult, settings: BuildReadySettings | None 
             steps.append(BuildReadyStep(k, space.n_variables, True, y, F, capped))
             return pts, y
 
-        k, hi, lo = k0, None, None
-        while k <= K_MAX:
-            got = attempt(k)
-            if got is not None and got[1] > best_yield:
+        k_low = float(_normal_ppf(s.min_yield)) if s.min_yield < 1.0 else 0.0
+        met_here, tried = search_shift(attempt, k0, max(k_low, 0.0), aim)
+        for got in tried:
+            if got[1] > best_yield:
                 best_points, best_yield = got
-            if got is not None and got[1] >= aim:
-                hi = k
-                found[k] = got
-                break
-            lo = k
-            if got is None and k > k0:
-                break  # a larger shift cannot be met either
-            k += K_STEP
-        if hi is None:
+        found.update(met_here)
+        if not met_here:
             if not everything:
                 reach = (f"reach a yield of at most {100 * best_yield:.1f} %"
                          if best_yield >= 0.0 else
@@ -657,18 +650,6 @@ def build_ready(result: OptimizationResult, settings: BuildReadySettings | None 
                              f"(target {100 * s.min_yield:g} %); freed every hardpoint "
                              "coordinate")
             continue
-        low = lo if lo is not None else max(0.0, float(_normal_ppf(s.min_yield))
-                                            if s.min_yield < 1.0 else 0.0)
-        for _ in range(BISECTIONS):
-            mid = 0.5 * (low + hi)
-            if hi - low < 0.05:
-                break
-            got = attempt(mid)
-            if got is not None and got[1] >= aim:
-                hi = mid
-                found[mid] = got
-            else:
-                low = mid
         break
     met = bool(found)
     k_best = min(found) if met else math.nan
@@ -704,6 +685,71 @@ def build_ready(result: OptimizationResult, settings: BuildReadySettings | None 
         allocation=allocation,
         baseline_check=check.judge(base_points, constraints),
         baseline_responses={k: float(v[0]) for k, v in exact_responses(base_points).items()})
+
+
+T = TypeVar("T")
+
+
+def search_shift(attempt: Callable[[float], tuple[T, float] | None], k0: float,
+                 k_low: float, aim: float) -> tuple[dict[float, tuple[T, float]],
+                                                     list[tuple[T, float]]]:
+    """Find the smallest shift k (to a bracket of :data:`BISECTIONS` halvings) whose
+    ``attempt(k)`` meets ``aim``.
+
+    ``attempt(k)`` returns ``(design, yield)``, or None when the constraints shifted by k
+    cannot be met. The yield rises with k and the shifted problem gets harder, so the shifts
+    that work form an interval: scan up from ``k0`` in steps of :data:`K_STEP` (stopping at
+    the first shift that cannot be met, or :data:`K_MAX`); if ``k0`` itself cannot be met,
+    halve towards ``k_low``; then bisect between the last shift that fell short and the
+    first that met the aim.
+
+    Returns
+    -------
+    (dict, list)
+        Every shift that met the aim -> its attempt, and every feasible attempt made.
+    """
+    found: dict[float, tuple[T, float]] = {}
+    tried: list[tuple[T, float]] = []
+
+    def run(k: float) -> tuple[T, float] | None:
+        got = attempt(k)
+        if got is not None:
+            tried.append(got)
+        return got
+
+    hi: float | None = None
+    lo = k_low
+    k = k0
+    got = run(k)
+    if got is None:  # the first guess is too tight: halve towards k_low
+        for _ in range(BISECTIONS):
+            k = 0.5 * (k_low + k)
+            got = run(k)
+            if got is not None:
+                break
+        if got is None:
+            return found, tried
+    while True:
+        if got is not None and got[1] >= aim:
+            hi = k
+            found[k] = got
+            break
+        if got is None or k + K_STEP > K_MAX:
+            return found, tried
+        lo = k
+        k += K_STEP
+        got = run(k)
+    for _ in range(BISECTIONS):
+        if hi - lo < 0.05:
+            break
+        mid = 0.5 * (lo + hi)
+        got = run(mid)
+        if got is not None and got[1] >= aim:
+            hi = mid
+            found[mid] = got
+        else:
+            lo = mid
+    return found, tried
 
 
 def aim_yield(min_yield: float, samples: int, check_samples: int) -> float:
@@ -778,6 +824,7 @@ __all__ = [
     "delivered_result",
     "knuckle_rotation",
     "round_to_grid",
+    "search_shift",
     "shifted",
     "tolerances_of",
 ]
