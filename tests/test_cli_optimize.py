@@ -71,10 +71,19 @@ def test_chosen_toml_is_a_corner_file_every_command_accepts(run_all, tmp_path) -
     base = load_preset("lunar-rover")
     assert chosen.tyre == base.tyre and chosen.vehicle == base.vehicle
     assert chosen.wheel == base.wheel
+    # nominal.toml is the search's chosen design (exact: the CSV keeps every digit) ...
+    nominal = load(out / "nominal.toml")
     table = pd.read_csv(out / "pareto.csv")
     row = table[table["chosen"]].iloc[0]
     for var in DESIGN_VARIABLES:
-        assert chosen.coordinate(var) == row[var]  # exact: the CSV keeps every digit
+        assert nominal.coordinate(var) == row[var]
+    # ... and chosen.toml the build-ready design of build_ready.json, on the 0.001 mm grid,
+    # both recording the baseline they were optimised from
+    delivered = json.loads((out / "build_ready.json").read_text())["designs"]["delivered"]
+    assert chosen.point_dict() == {k: tuple(v) for k, v in delivered["points"].items()}
+    assert all(repr(c) == repr(round(c, 3)) for p in chosen.point_dict().values() for c in p)
+    for design in (chosen, nominal):
+        np.testing.assert_array_equal(design.baseline_points, base.points)
     # the other commands read it
     assert main(["sweep", str(out / "chosen.toml"), "--travel", TRAVEL,
                  "--out", str(tmp_path / "sweep")]) == 0

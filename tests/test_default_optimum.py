@@ -36,6 +36,7 @@ def _independent(corner, baseline):
         "caster_range_deg": np.ptp(sw.caster_deg), "kpi_range_deg": np.ptp(sw.kpi_deg),
         "trail_min_mm": np.min(sw.trail_mm),
         "scrub_change_max_mm": np.max(np.abs(sw.scrub_radius_mm - base.scrub_radius_mm)),
+        "recession_range_mm": np.ptp(sw.wheel_center_x_shift_mm),
         "W": wear.comprehensive_nmm,
     }
 
@@ -77,10 +78,45 @@ def test_default_optimum_cuts_toe_camber_and_wear_change(rover, default_run) -> 
     assert f1_before == pytest.approx(3.985, abs=5e-4)
     assert f2_before == pytest.approx(11.324, abs=5e-4)
     f1, f2 = chosen["Cx"] - chosen["Cs"], chosen["Tx"] - chosen["Ts"]
+    # the delivered design is build-ready: its margin costs camber change, so the targets
+    # are those of the build-ready design (toe -85 %, camber -15 %, wear -95 %,
+    # recession <= 10 mm); the on-paper optimum beside it is nominal.toml
     assert f2 <= 0.15 * f2_before, f2       # toe change at least 85 % smaller
-    assert f1 <= 0.80 * f1_before, f1       # camber change at least 20 % smaller
+    assert f1 <= 0.85 * f1_before, f1       # camber change at least 15 % smaller
     assert chosen["W"] <= 0.05 * base["W"]  # wear work at least 95 % smaller
-    np.testing.assert_allclose(result.F[result.chosen], [f1, f2], atol=1e-9)
+    assert chosen["recession_range_mm"] <= 10.0
+    objectives = default_run.summary.objectives
+    np.testing.assert_allclose([objectives["f1"].after, objectives["f2"].after], [f1, f2],
+                               atol=1e-9)
+    nominal = _independent(load(default_run.files[0].parent / "nominal.toml"), rover)
+    np.testing.assert_allclose(result.F[result.chosen],
+                               [nominal["Cx"] - nominal["Cs"], nominal["Tx"] - nominal["Ts"]],
+                               atol=1e-9)
+
+
+def test_default_optimum_is_build_ready_on_fresh_samples(rover, default_run) -> None:
+    """At least 99 % of corners built to +/-0.5 mm and aligned meet every constraint (the
+    lower 95 % bound at least 98 %), in the stage's own check and in `hardpoint
+    tolerance`'s independent sweep path on other samples; the on-paper optimum does not."""
+    from hardpoint.corner import Tolerances
+    from hardpoint.doe.tolerance import run_tolerance
+
+    br = default_run.build_ready
+    assert br is not None and br.met
+    d = br.designs["delivered"]
+    assert d.n >= 4000 and d.yield_value >= 0.99 and d.yield_low >= 0.98
+    folder = default_run.files[0].parent
+    for name, lowest, highest in (("chosen", 0.98, 1.0), ("nominal", 0.0, 0.5)):
+        design = load(folder / f"{name}.toml")
+        assert design.baseline_points is not None
+        mc = run_tolerance(design, Tolerances.uniform(0.5), n_samples=4096, seed=11,
+                           constraints=default_run.result.constraints)
+        assert lowest <= mc.yield_.value <= highest, (name, mc.yield_)
+        stage = br.designs["delivered" if name == "chosen" else "nominal"]
+        # the two estimates agree within their intervals
+        assert mc.yield_.low <= stage.yield_high and stage.yield_low <= mc.yield_.high
+    pts = np.asarray(load(folder / "chosen.toml").points)
+    np.testing.assert_array_equal(pts, np.round(pts, 3))
 
 
 def test_paper_profile_reaches_the_constraint_floor(rover, tmp_path) -> None:

@@ -83,8 +83,9 @@ def test_readme_sensitivity_selection(tmp_path: Path) -> None:
     assert run.selection.variables == (
         "uca_front.x", "uca_front.y", "uca_front.z", "uca_rear.y", "uca_rear.z",
         "uca_outer.x", "uca_outer.y", "uca_outer.z", "lca_front.x", "lca_front.y",
-        "lca_front.z", "lca_rear.x", "lca_rear.z", "lca_outer.x", "lca_outer.y",
+        "lca_front.z", "lca_rear.x", "lca_rear.y", "lca_rear.z", "lca_outer.x", "lca_outer.y",
         "lca_outer.z", "tierod_inner.z", "tierod_outer.x", "tierod_outer.z")
+    # (lca_rear.y: its share in the wheel recession guard, recession_range_mm)
     # the source study's rule (camber and toe only) keeps 12 and drops lca_outer.x/y,
     # which set caster and KPI; the paper's seven responses select those two back
     old = pipeline.run_sensitivity(load_preset("lunar-rover"), pipeline.SensitivityOptions(

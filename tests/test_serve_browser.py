@@ -155,7 +155,8 @@ def constraint_status(table: pd.DataFrame, baseline: pd.DataFrame) -> dict[str, 
             "Km": table.kpi_deg[design] - baseline.kpi_deg[design],
             "caster_range_deg": np.ptp(table.caster_deg), "kpi_range_deg": np.ptp(table.kpi_deg),
             "trail_min_mm": table.trail_mm.min(),
-            "scrub_change_max_mm": (table.scrub_radius_mm - baseline.scrub_radius_mm).abs().max()}
+            "scrub_change_max_mm": (table.scrub_radius_mm - baseline.scrub_radius_mm).abs().max(),
+            "recession_range_mm": np.ptp(table.wheel_center_x_shift_mm)}
     out = {}
     for c in DEFAULT_CONSTRAINTS:
         value = sum(k * resp[n] for n, k in c.terms.items())

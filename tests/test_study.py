@@ -155,7 +155,9 @@ def test_study_ends_with_the_outcome(tmp_path: Path, capsys) -> None:
     assert main(["study", str(tmp_path / "s.toml"), "--out", str(tmp_path / "o")]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
     summary = json.loads((tmp_path / "o" / "optimize" / "summary.json").read_text())
-    tail = "\n".join(lines[-7:])
+    start = max(i for i, line in enumerate(lines) if "outcome" in line)
+    tail = "\n".join(lines[start + 1:])  # the outcome block, after its rule
+    assert len(lines) - start <= 12
     assert lines[-1] == f"report: {tmp_path / 'o' / 'report.html'}"
     assert ("FEASIBLE: " if summary["feasible"] else "NO FEASIBLE DESIGN: ") in tail
     f2 = summary["objectives"]["f2"]

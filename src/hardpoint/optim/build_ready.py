@@ -148,8 +148,8 @@ def round_to_grid(points: npt.ArrayLike, resolution_mm: float) -> FloatArray:
     """Coordinates rounded to multiples of ``resolution_mm``, each the double nearest the
     decimal multiple (so ``1717.4499999999998`` on a 0.001 grid is written ``1717.45``).
 
-    >>> round_to_grid([1717.4499999999998, -0.00049], 0.001).tolist()
-    [1717.45, -0.0]
+    >>> round_to_grid([1717.4499999999998, 0.0024999], 0.001).tolist()
+    [1717.45, 0.002]
     """
     a = np.asarray(points, dtype=np.float64)
     step = Decimal(repr(float(resolution_mm)))

@@ -53,6 +53,8 @@ class Judgement:
         Share of built corners meeting each constraint on its own.
     on_bound : tuple of str
         Coordinates on their box (``"<point>.<axis> (lower|upper)"``).
+    points : dict of str to list of float
+        The drawing's hardpoints ``{name: [x, y, z]}``, mm.
     """
 
     name: str
@@ -67,6 +69,7 @@ class Judgement:
     n: int
     per_constraint: dict[str, float]
     on_bound: tuple[str, ...]
+    points: dict[str, list[float]]
 
     def near_limits(self, sigma: dict[str, float], within: float = NARROW_SIGMA
                     ) -> tuple[str, ...]:
@@ -80,7 +83,7 @@ class Judgement:
                 "yield": {"value": self.yield_value, "ci_low": self.yield_low,
                           "ci_high": self.yield_high, "passed": self.passed, "n": self.n,
                           "per_constraint": self.per_constraint},
-                "on_bound": list(self.on_bound)}
+                "on_bound": list(self.on_bound), "points": self.points}
 
     @classmethod
     def from_fields(cls, f: Fields) -> Judgement:
@@ -93,7 +96,9 @@ class Judgement:
                    y.real("value"), y.real("ci_low"), y.real("ci_high"), y.integer("passed"),
                    y.integer("n"), {k: y.sub("per_constraint").real(k)
                                     for k in y.table("per_constraint")},
-                   f.texts("on_bound"))
+                   f.texts("on_bound"),
+                   {k: [float(v) for v in f.sub("points").numbers(k)]
+                    for k in f.table("points")})
 
 
 @dataclass(frozen=True)
@@ -160,6 +165,7 @@ class BuildReadySummary(Document):
                   "delivered": br.delivered_check}
         names = {"baseline": br.baseline.name, "nominal": br.nominal.name,
                  "delivered": br.best.name}
+        corners = {"baseline": br.baseline, "nominal": br.nominal, "delivered": br.best}
         space = br.space
         pts = np.asarray(br.best.points)
         delivered_on_bound = []
@@ -182,7 +188,8 @@ class BuildReadySummary(Document):
                 float(np.dot(F, w)),
                 {k: finite_or_none(v) for k, v in br.responses(which).items()},
                 br.margins(which), y.value, y.low, y.high, y.passed, y.n,
-                dict(y.per_constraint), on_bound[which])
+                dict(y.per_constraint), on_bound[which],
+                {k: list(v) for k, v in corners[which].point_dict().items()})
         a = br.allocation
         return cls(
             met=br.met, min_yield=br.settings.min_yield, alignment=br.settings.alignment,
