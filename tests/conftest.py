@@ -41,3 +41,27 @@ def rover() -> Corner:
 @pytest.fixture(scope="session")
 def rover_opt() -> Corner:
     return load_preset("lunar-rover-published-opt")
+
+
+def old_checkpoint_state(function, xl, xu, *, n_obj: int, n_constr: int, settings) -> dict:
+    """What the driver before the ``.npz`` checkpoints pickled into ``checkpoint.pkl``
+    (format version 2) after ``settings.generations`` generations: the pymoo algorithm
+    without its problem, the fingerprint and the generation records. The old code path,
+    kept here to test that such files are refused, or read when trusted."""
+    from pymoo.core.termination import NoTermination
+
+    from hardpoint.optim import nsga2
+
+    xl, xu = np.asarray(xl, dtype=np.float64), np.asarray(xu, dtype=np.float64)
+    algorithm = nsga2._nsga2(settings.population, settings.seed)
+    algorithm.setup(nsga2._batch_problem(function, xl, xu, n_obj, n_constr),
+                    termination=NoTermination(), verbose=False)
+    history = []
+    for _ in range(settings.generations):
+        algorithm.next()
+        history.append(nsga2._record(algorithm, n_obj))
+    algorithm.problem = None
+    fingerprint = {"xl": xl, "xu": xu, "n_obj": n_obj, "n_constr": n_constr,
+                   **settings.fingerprint(), "initial_X": None}
+    return {"format": ("hardpoint-nsga2-checkpoint", 2), "fingerprint": fingerprint,
+            "algorithm": algorithm, "history": tuple(history)}

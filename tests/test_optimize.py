@@ -14,6 +14,7 @@ from hypothesis.extra import numpy as hnp
 from numpy.testing import assert_allclose, assert_array_equal
 from scipy.optimize import brentq
 
+from conftest import old_checkpoint_state
 from hardpoint.corner import Corner
 from hardpoint.doe.design_variables import DesignSpace, KinematicEvaluator
 from hardpoint.doe.surrogate import fit_surfaces
@@ -27,7 +28,7 @@ from hardpoint.optim.constraints import (
     Constraint,
     ConstraintSet,
 )
-from hardpoint.optim.nsga2 import NSGA2Settings, minimize_nsga2, read_checkpoint
+from hardpoint.optim.nsga2 import NSGA2Settings, minimize_nsga2
 from hardpoint.optim.optimize import (
     PENALTY,
     ExactModel,
@@ -121,7 +122,7 @@ def test_ctrl_c_stops_cleanly_and_resume_is_bit_identical(tmp_path) -> None:
         on_generation=_interrupt_at(11)))
     assert part.interrupted and part.n_gen == 11
     assert len(part.X) > 0 and np.isfinite(part.F).all()  # the best designs so far
-    assert (tmp_path / "checkpoint.pkl").is_file()
+    assert (tmp_path / "checkpoint.npz").is_file()
     assert not list(tmp_path.glob(".checkpoint*"))  # no temporary files left behind
     resumed = minimize_nsga2(constrained, np.zeros(4), np.ones(4), **kw, settings=replace(
         settings, checkpoint_folder=tmp_path, resume=True))
@@ -151,7 +152,7 @@ def test_resume_refuses_other_inputs(tmp_path) -> None:
         minimize_nsga2(constrained, np.zeros(3), np.ones(3), **kw,
                        settings=replace(again, checkpoint_folder=tmp_path / "empty"))
     (tmp_path / "bad").mkdir()
-    (tmp_path / "bad" / "checkpoint.pkl").write_bytes(b"not a pickle")
+    (tmp_path / "bad" / "checkpoint.npz").write_bytes(b"not a pickle")
     with pytest.raises(InputError, match="cannot be read"):
         minimize_nsga2(constrained, np.zeros(3), np.ones(3), **kw,
                        settings=replace(again, checkpoint_folder=tmp_path / "bad"))
@@ -176,9 +177,8 @@ def test_a_version_1_checkpoint_still_resumes_to_the_same_result(tmp_path, monke
     kw = dict(n_obj=2, n_constr=1)
     settings = NSGA2Settings(population=8, generations=5, seed=2, handle_interrupt=False)
     full = minimize_nsga2(constrained, np.zeros(3), np.ones(3), settings=settings, **kw)
-    minimize_nsga2(constrained, np.zeros(3), np.ones(3), **kw,
-                   settings=replace(settings, generations=3, checkpoint_folder=tmp_path))
-    state = read_checkpoint(tmp_path)
+    state = old_checkpoint_state(constrained, np.zeros(3), np.ones(3), **kw,
+                                 settings=replace(settings, generations=3))
     fingerprint = dict(state["fingerprint"])
     fingerprint["pop_size"] = fingerprint.pop("population")
     with monkeypatch.context() as m:  # pickle the records under their old module
@@ -189,16 +189,17 @@ def test_a_version_1_checkpoint_still_resumes_to_the_same_result(tmp_path, monke
     assert b"hardpoint.optim.optimize" in old and b"pop_size" in old
     (tmp_path / "checkpoint.pkl").write_bytes(old)
     monkeypatch.delattr(optimize_module, "GenerationRecord", raising=False)
-    resumed = minimize_nsga2(constrained, np.zeros(3), np.ones(3), **kw,
-                             settings=replace(settings, checkpoint_folder=tmp_path, resume=True))
+    resumed = minimize_nsga2(constrained, np.zeros(3), np.ones(3), **kw, settings=replace(
+        settings, checkpoint_folder=tmp_path, resume=True, trust_checkpoint=True))
     assert resumed.resumed_from == 3 and resumed.n_gen == 5
     assert_array_equal(resumed.pop_X, full.pop_X)
     assert same_history(resumed.history, full.history)
-    (tmp_path / "checkpoint.pkl").write_bytes(old)
+    (tmp_path / "checkpoint.npz").unlink()  # the converted checkpoint, read before the pickle
     with pytest.raises(InputError, match=r"population = 8: the checkpoint was written with a "
                                          r"different population \(now 12\)"):
         minimize_nsga2(constrained, np.zeros(3), np.ones(3), **kw, settings=replace(
-            settings, population=12, checkpoint_folder=tmp_path, resume=True))
+            settings, population=12, checkpoint_folder=tmp_path, resume=True,
+            trust_checkpoint=True))
 
 
 def test_bad_settings_are_input_errors() -> None:
@@ -513,7 +514,7 @@ def test_run_interrupted_in_a_later_restart_resumes_to_the_same_result(rover,
         settings, checkpoint_folder=tmp_path, checkpoint_every=1,
         on_generation=_interrupt_at(6)))
     assert part.interrupted and part.n_gen == 6
-    assert (tmp_path / "checkpoint.pkl").is_file() and (tmp_path / "checkpoint-1.pkl").is_file()
+    assert (tmp_path / "checkpoint.npz").is_file() and (tmp_path / "checkpoint-1.npz").is_file()
     resumed = optimize(rover, variables, **kw,
                        nsga2=replace(settings, checkpoint_folder=tmp_path, resume=True))
     assert not resumed.interrupted and resumed.n_gen == 8

@@ -14,17 +14,45 @@ A second Ctrl-C interrupts at once (``KeyboardInterrupt``).
 
 Checkpoints
 -----------
-``DIR/checkpoint.pkl`` is a pickle of the pymoo algorithm (population, random generator
-state, counters) without the problem, plus a fingerprint of the inputs. Resuming checks
-the fingerprint and continues the same random sequence, so a resumed run ends with exactly
-the population of an uninterrupted run with the same seed. The stable fields of
+``DIR/checkpoint.npz`` (restart ``r`` of :func:`hardpoint.optim.optimize.optimize`:
+``checkpoint-<r>.npz``) holds plain arrays and a JSON manifest, read with
+``numpy.load(allow_pickle=False)``, so that reading it cannot run code:
+
+* the population, arrays of shape (population, ...): ``X``, ``F``, ``G``, ``CV`` and what
+  NSGA-II keeps on each design to go on (the non-dominated ``rank`` and the ``crowding``
+  distance, the generation ``n_gen`` / ``n_iter`` it was born in);
+* the history (:class:`GenerationRecord`, one row per generation);
+* in the manifest (a JSON string array ``manifest``): the format version, the counters
+  ``n_iter`` and ``n_eval``, the state of the algorithm's random generator (pymoo 0.6.2
+  draws every random number of this NSGA-II from one ``numpy.random.Generator``, PCG64,
+  ``algorithm.random_state``, made by ``setup`` from the seed; numpy's global state is not
+  used), the fingerprint of the inputs (its arrays stored beside the population), the
+  SHA-256 of the fingerprint and of every array, and the SHA-256 of the manifest itself.
+
+The file is written atomically. Resuming reads it, checks the hashes (a changed or
+damaged file is refused) and the fingerprint, sets the algorithm up as a fresh run would
+(``algorithm.setup``), then puts back the population, the counters and the random
+generator's state, so a resumed run ends with exactly the population of an uninterrupted
+run with the same seed. The offspring of the last generation is not stored: the next
+generation of NSGA-II reads only the population. The stable fields of
 :class:`NSGA2Settings` (population and seed, :meth:`NSGA2Settings.fingerprint`) are part of
 the fingerprint; the number of generations is not, so that a run can be resumed to more
-generations. Only load checkpoints you wrote yourself: unpickling runs code.
+generations. The hashes find a damaged or edited file; they are no signature (whoever
+edits a file can recompute them), and they need none: nothing in the file is executed.
+
+Older hardpoints wrote ``checkpoint.pkl``, a pickle of the whole pymoo algorithm (format
+versions 1 and 2). Unpickling a file runs whatever code the file names, so a pickle is
+refused unless ``NSGA2Settings(trust_checkpoint=True)`` (``--trust-checkpoint``) says that
+it is the user's own; it is then read and the run goes on from it, and the next checkpoint
+is written as ``checkpoint.npz`` (the pickle is left in place, and no longer read once the
+``.npz`` exists).
 """
 
 from __future__ import annotations
 
+import hashlib
+import io
+import json
 import math
 import pickle
 import signal
@@ -33,7 +61,7 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -47,10 +75,19 @@ from hardpoint.values import by_value
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 
-CHECKPOINT_NAME = "checkpoint.pkl"
-_CHECKPOINT_FORMAT = ("hardpoint-nsga2-checkpoint", 2)
-"""Version 2: the population is fingerprinted as ``"population"`` (version 1: ``"pop_size"``,
-written when the driver lived in ``hardpoint.optim.optimize``; still read)."""
+CHECKPOINT_NAME = "checkpoint.npz"
+"""The checkpoint of a run (restart ``r`` > 0 of an optimisation: :func:`checkpoint_name`)."""
+LEGACY_CHECKPOINT_NAME = "checkpoint.pkl"
+"""The pickle checkpoint of older hardpoints, read only when trusted."""
+_CHECKPOINT_KIND = "hardpoint-nsga2-checkpoint"
+_CHECKPOINT_FORMAT = (_CHECKPOINT_KIND, 3)
+"""Version 3: arrays and a JSON manifest in an ``.npz``."""
+_PICKLE_FORMAT = (_CHECKPOINT_KIND, 2)
+"""Version 2 pickles fingerprinted the population as ``"population"`` (version 1:
+``"pop_size"``, written when the driver lived in ``hardpoint.optim.optimize``); both are
+read when trusted."""
+_POPULATION_KEYS = ("X", "F", "G", "CV", "ranked", "rank", "crowding", "n_gen", "n_iter")
+"""The arrays of the population in a checkpoint, in this order."""
 
 
 BatchFunction = Callable[[FloatArray], tuple[FloatArray, FloatArray]]
@@ -113,6 +150,10 @@ class NSGA2Settings:
         Called with a :class:`GenerationRecord` after every generation (not compared).
     handle_interrupt : bool
         Turn the first Ctrl-C into a clean stop after the current generation.
+    trust_checkpoint : bool
+        Read a pickle checkpoint of an older hardpoint (``checkpoint.pkl``) when there is no
+        ``checkpoint.npz``: unpickling runs code, so only for a file the user wrote. The next
+        checkpoint is written in the current format. Default False: such a file is refused.
 
     Raises
     ------
@@ -130,6 +171,7 @@ class NSGA2Settings:
     on_generation: Callable[[GenerationRecord], None] | None = field(default=None,
                                                                     compare=False)
     handle_interrupt: bool = True
+    trust_checkpoint: bool = False
 
     def __post_init__(self) -> None:
         for key, least in (("population", 4), ("generations", 1), ("checkpoint_every", 1)):
@@ -287,18 +329,6 @@ def _record(algorithm: Any, n_obj: int) -> GenerationRecord:
                             n_feasible=int(feasible.sum()), min_cv=float(CV.min()), best_f=best)
 
 
-def _dump_state(algorithm: Any, fingerprint: Mapping[str, Any],
-                history: Sequence[GenerationRecord]) -> bytes:
-    problem = algorithm.problem
-    algorithm.problem = None
-    try:
-        return pickle.dumps({"format": _CHECKPOINT_FORMAT, "fingerprint": dict(fingerprint),
-                             "algorithm": algorithm, "history": tuple(history)},
-                            protocol=pickle.HIGHEST_PROTOCOL)
-    finally:
-        algorithm.problem = problem
-
-
 def _initial_population(initial_X: npt.ArrayLike | None, xl: FloatArray, xu: FloatArray,
                         pop_size: int, seed: int) -> FloatArray | None:
     """The given start designs, clipped to the box, topped up to ``pop_size`` with uniform
@@ -314,43 +344,370 @@ def _initial_population(initial_X: npt.ArrayLike | None, xl: FloatArray, xu: Flo
     return np.vstack([np.clip(X0, xl, xu), fill])
 
 
-def read_checkpoint(folder: str | Path, name: str = CHECKPOINT_NAME) -> dict[str, Any]:
-    """Load ``folder/name`` (default ``checkpoint.pkl``): ``{"fingerprint", "algorithm",
-    "history", ...}``.
+# -- checkpoints ---------------------------------------------------------------------------
 
-    Raises
-    ------
-    InputError
-        If there is no checkpoint or the file is not a hardpoint NSGA-II checkpoint.
+def checkpoint_name(restart: int) -> str:
+    """File name of the checkpoint of restart ``restart`` (0: :data:`CHECKPOINT_NAME`)."""
+    return CHECKPOINT_NAME if restart == 0 else f"checkpoint-{restart}.npz"
+
+
+def _legacy_name(name: str) -> str:
+    """The pickle an older hardpoint wrote where ``name`` (``*.npz``) is written now."""
+    return f"{name[:-4]}.pkl" if name.endswith(".npz") else name
+
+
+@dataclass(frozen=True, eq=False)
+class Checkpoint:
+    """What a checkpoint holds, as read by :func:`read_checkpoint`.
+
+    Attributes
+    ----------
+    fingerprint : dict
+        The inputs the run was started with (see :func:`minimize_nsga2`).
+    population : dict of str to ndarray
+        The population after the last generation: ``X`` (n, n_var), ``F`` (n, n_obj),
+        ``G`` (n, n_constr), ``CV`` (n,) float; ``rank`` (n,) int (non-dominated front, 0
+        best) and ``crowding`` (n,) float (crowding distance, inf at the ends of a front)
+        where ``ranked`` (n,) bool is True (the feasible designs; elsewhere -1 and NaN,
+        which pymoo does not hold); ``n_gen`` and ``n_iter`` (n,) int (the generation each
+        design was born in).
+    n_iter : int
+        pymoo's iteration counter (the generations done + 1).
+    n_eval : int
+        Function evaluations so far.
+    rng : dict
+        State of the algorithm's ``numpy.random.Generator`` (``bit_generator.state`` of
+        its PCG64).
+    history : tuple of GenerationRecord
+        One record per generation done.
+    path : Path
+        The file read.
     """
-    path = Path(folder) / name
-    if not path.is_file():
-        raise InputError("command line", "--resume", str(folder),
-                         f"no checkpoint {name} in this folder")
+
+    fingerprint: dict[str, Any]
+    population: dict[str, npt.NDArray[Any]]
+    n_iter: int
+    n_eval: int
+    rng: dict[str, Any]
+    history: tuple[GenerationRecord, ...]
+    path: Path
+
+
+def _plain_array(value: npt.NDArray[Any]) -> npt.NDArray[Any]:
+    if value.dtype.kind not in "biufU":  # no object arrays: they would need pickle
+        raise TypeError(f"cannot store an array of dtype {value.dtype} in a checkpoint")
+    return np.ascontiguousarray(value)
+
+
+def _encode(value: Any, arrays: dict[str, npt.NDArray[Any]]) -> Any:
+    """``value`` as JSON: arrays stored in ``arrays`` and named ``{"array": name}``,
+    tuples and lists as lists, NumPy scalars as Python numbers."""
+    if value is None or isinstance(value, bool | str):
+        return value
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, int | np.integer):
+        return int(value)
+    if isinstance(value, float | np.floating):
+        return float(value)
+    if isinstance(value, np.ndarray):
+        name = f"fingerprint_{len(arrays)}"
+        arrays[name] = _plain_array(value)
+        return {"array": name}
+    if isinstance(value, tuple | list):
+        return [_encode(v, arrays) for v in value]
+    raise TypeError(f"cannot store a {type(value).__name__} in a checkpoint fingerprint")
+
+
+def _decode(value: Any, arrays: Mapping[str, npt.NDArray[Any]]) -> Any:
+    """Inverse of :func:`_encode` (lists come back as tuples)."""
+    if isinstance(value, list):
+        return tuple(_decode(v, arrays) for v in value)
+    if isinstance(value, dict):
+        name = value.get("array")
+        if set(value) != {"array"} or not isinstance(name, str) or name not in arrays:
+            raise ValueError(f"fingerprint entry {value!r} names no array of the file")
+        return arrays[name]
+    if value is None or isinstance(value, bool | int | float | str):
+        return value
+    raise ValueError(f"fingerprint entry {value!r} is not a value")
+
+
+def _canonical(data: Any) -> str:
+    """One spelling of a JSON value (sorted keys, no spaces): what is hashed."""
+    return json.dumps(data, sort_keys=True, separators=(",", ":"))
+
+
+def _sha256_text(text: str) -> str:
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def _sha256_array(a: npt.NDArray[Any]) -> str:
+    """SHA-256 of an array's dtype, shape and bytes (C order)."""
+    h = hashlib.sha256(_canonical([a.dtype.str, list(a.shape)]).encode("utf-8"))
+    h.update(np.ascontiguousarray(a).tobytes())
+    return h.hexdigest()
+
+
+def _fingerprint_sha256(encoded: Mapping[str, Any], arrays: Mapping[str, npt.NDArray[Any]]
+                        ) -> str:
+    names = sorted(k for k in arrays if k.startswith("fingerprint_"))
+    return _sha256_text(_canonical({"fingerprint": encoded,
+                                    "arrays": {k: _sha256_array(arrays[k]) for k in names}}))
+
+
+def _population_arrays(algorithm: Any) -> dict[str, npt.NDArray[Any]]:
+    """The population of a pymoo algorithm as the arrays of :attr:`Checkpoint.population`."""
+    pop = algorithm.pop
+    n = len(pop)
+    out: dict[str, npt.NDArray[Any]] = {}
+    for key in ("X", "F", "G"):
+        a = np.asarray(pop.get(key), dtype=np.float64)
+        out[key] = a.reshape(n, a.size // max(n, 1))
+    out["CV"] = np.asarray(pop.get("CV"), dtype=np.float64).reshape(n)
+    # the survival ranks the feasible designs only: an infeasible one has no rank and no
+    # crowding distance (pymoo's get gives None), and must have none again on resume
+    rank, crowding = pop.get("rank", to_numpy=False), pop.get("crowding", to_numpy=False)
+    ranked = np.array([r is not None for r in rank], dtype=np.bool_)
+    if any((c is not None) != flag for c, flag in zip(crowding, ranked, strict=True)):
+        raise ValueError("a design has a rank without a crowding distance or the reverse")
+    out["ranked"] = ranked
+    out["rank"] = np.array([-1 if r is None else r for r in rank], dtype=np.int64)
+    out["crowding"] = np.array([np.nan if c is None else c for c in crowding],
+                               dtype=np.float64)
+    for key in ("n_gen", "n_iter"):
+        out[key] = np.asarray(pop.get(key), dtype=np.int64).reshape(n)
+    return out
+
+
+def _snapshot(algorithm: Any, fingerprint: Mapping[str, Any],
+              history: Sequence[GenerationRecord], path: Path) -> Checkpoint:
+    """The state of a running algorithm that a resumed run needs."""
+    return Checkpoint(fingerprint=dict(fingerprint), population=_population_arrays(algorithm),
+                      n_iter=int(algorithm.n_iter), n_eval=int(algorithm.evaluator.n_eval),
+                      rng=dict(algorithm.random_state.bit_generator.state),
+                      history=tuple(history), path=path)
+
+
+def _rng_to_json(state: Mapping[str, Any]) -> dict[str, Any]:
+    inner = state["state"]
+    return {"bit_generator": str(state["bit_generator"]),
+            # 128-bit integers, as decimal strings (JSON readers other than Python's
+            # would round them)
+            "state": {"state": str(int(inner["state"])), "inc": str(int(inner["inc"]))},
+            "has_uint32": int(state["has_uint32"]), "uinteger": int(state["uinteger"])}
+
+
+def _rng_from_json(data: Any) -> dict[str, Any]:
+    """The generator state of a manifest, checked by giving it to a PCG64."""
+    if not isinstance(data, dict) or data.get("bit_generator") != "PCG64" \
+            or not isinstance(data.get("state"), dict):
+        raise ValueError("the random generator state is not that of a PCG64")
+    inner = data["state"]
+    words = (int(str(inner["state"])), int(str(inner["inc"])))
+    has_uint32, uinteger = data["has_uint32"], data["uinteger"]
+    if not all(0 <= w < 2**128 for w in words) or has_uint32 not in (0, 1) \
+            or not isinstance(uinteger, int) or not 0 <= uinteger < 2**32:
+        raise ValueError("the random generator state is out of range")
+    state: dict[str, Any] = {"bit_generator": "PCG64",
+                             "state": {"state": words[0], "inc": words[1]},
+                             "has_uint32": int(has_uint32), "uinteger": uinteger}
+    np.random.PCG64().state = cast("Any", state)  # raises ValueError for an invalid one
+    return state
+
+
+def _checkpoint_bytes(checkpoint: Checkpoint) -> bytes:
+    """The ``.npz`` file of ``checkpoint``: arrays and a hashed JSON manifest."""
+    arrays: dict[str, npt.NDArray[Any]] = {}
+    fingerprint = {str(k): _encode(v, arrays) for k, v in checkpoint.fingerprint.items()}
+    fingerprint_sha256 = _fingerprint_sha256(fingerprint, arrays)
+    for key in _POPULATION_KEYS:
+        arrays[f"pop_{key}"] = _plain_array(checkpoint.population[key])
+    records = checkpoint.history
+    arrays["history_counts"] = np.array([(r.n_gen, r.n_eval, r.n_feasible) for r in records],
+                                        dtype=np.int64).reshape(len(records), 3)
+    arrays["history_min_cv"] = np.array([r.min_cv for r in records], dtype=np.float64)
+    arrays["history_best_f"] = np.array([r.best_f for r in records], dtype=np.float64
+                                        ).reshape(len(records), -1)
+    from pymoo.version import __version__ as pymoo_version
+
+    body = {"kind": _CHECKPOINT_KIND, "version": _CHECKPOINT_FORMAT[1],
+            "fingerprint": fingerprint, "fingerprint_sha256": fingerprint_sha256,
+            "n_iter": int(checkpoint.n_iter), "n_eval": int(checkpoint.n_eval),
+            "rng": _rng_to_json(checkpoint.rng),
+            "arrays": {name: _sha256_array(a) for name, a in sorted(arrays.items())},
+            "written_with": {"pymoo": str(pymoo_version)}}
+    manifest = _canonical({**body, "sha256": _sha256_text(_canonical(body))})
+    buffer = io.BytesIO()
+    np.savez(buffer, allow_pickle=False, manifest=np.array(manifest), **arrays)
+    return buffer.getvalue()
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def _read_npz(path: Path) -> Checkpoint:
+    """Read and check a ``.npz`` checkpoint; nothing in it is executed."""
+    try:
+        loaded = np.load(path, allow_pickle=False)
+    except Exception as exc:  # a truncated, foreign or pickled file: report, do not crash
+        raise InputError(str(path), "checkpoint", None,
+                         f"cannot be read ({_one_line(exc)})") from None
+    if not isinstance(loaded, np.lib.npyio.NpzFile):
+        raise InputError(str(path), "format", None, "not a hardpoint NSGA-II checkpoint")
+    try:
+        with loaded:
+            arrays = {name: loaded[name] for name in loaded.files}
+    except Exception as exc:  # object arrays (allow_pickle=False), damaged members
+        raise InputError(str(path), "checkpoint", None,
+                         f"cannot be read ({_one_line(exc)})") from None
+    text = arrays.pop("manifest", None)
+    try:
+        if text is None or text.dtype.kind != "U" or text.ndim != 0:
+            raise ValueError("no manifest")
+        manifest = json.loads(str(text[()]))
+        if not isinstance(manifest, dict):
+            raise ValueError("the manifest is not a JSON object")
+    except ValueError:
+        raise InputError(str(path), "format", None,
+                         "not a hardpoint NSGA-II checkpoint") from None
+    if manifest.get("kind") != _CHECKPOINT_KIND:
+        raise InputError(str(path), "format", None, "not a hardpoint NSGA-II checkpoint")
+    if manifest.get("version") != _CHECKPOINT_FORMAT[1]:
+        raise InputError(str(path), "format version", manifest.get("version"),
+                         f"this hardpoint resumes version {_CHECKPOINT_FORMAT[1]} .npz "
+                         "checkpoints; start the run again without --resume")
+    body = {k: v for k, v in manifest.items() if k != "sha256"}
+    hashes = body.get("arrays")
+    changed = (manifest.get("sha256") != _sha256_text(_canonical(body))
+               or not isinstance(hashes, dict) or set(hashes) != set(arrays)
+               or any(hashes[k] != _sha256_array(a) for k, a in arrays.items())
+               or body.get("fingerprint_sha256") != _fingerprint_sha256(
+                   body.get("fingerprint", {}), arrays))
+    if changed:
+        raise InputError(str(path), "sha256", None,
+                         "the checkpoint does not match its hashes (changed or damaged "
+                         "since it was written); start the run again without --resume")
+    try:
+        return _checkpoint_of(path, body, arrays)
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise InputError(str(path), "format", None,
+                         f"not a hardpoint NSGA-II checkpoint ({_one_line(exc)})") from None
+
+
+def _checkpoint_of(path: Path, body: Mapping[str, Any],
+                   arrays: Mapping[str, npt.NDArray[Any]]) -> Checkpoint:
+    """The :class:`Checkpoint` of a manifest and its arrays, shapes and types checked."""
+    fingerprint = body["fingerprint"]
+    if not isinstance(fingerprint, dict):
+        raise ValueError("the fingerprint is not a JSON object")
+    population = {key: arrays[f"pop_{key}"] for key in _POPULATION_KEYS}
+    n = len(population["X"])
+    for key, a in population.items():
+        kind, ndim = ("f", 2) if key in ("X", "F", "G") else \
+            ("f", 1) if key in ("CV", "crowding") else ("b", 1) if key == "ranked" else ("i", 1)
+        if a.dtype.kind != kind or a.ndim != ndim or len(a) != n or n == 0:
+            raise ValueError(f"population array {key} of dtype {a.dtype} and shape {a.shape}")
+    counts, min_cv, best_f = (arrays[k] for k in ("history_counts", "history_min_cv",
+                                                   "history_best_f"))
+    h = len(counts)
+    if (counts.dtype.kind != "i" or counts.shape != (h, 3) or min_cv.shape != (h,)
+            or best_f.shape != (h, population["F"].shape[1]) or h == 0):
+        raise ValueError("history arrays of inconsistent shapes")
+    history = tuple(GenerationRecord(n_gen=int(c[0]), n_eval=int(c[1]), n_feasible=int(c[2]),
+                                     min_cv=float(m), best_f=tuple(float(v) for v in b))
+                    for c, m, b in zip(counts, min_cv, best_f, strict=True))
+    n_iter, n_eval = body["n_iter"], body["n_eval"]
+    if not isinstance(n_iter, int) or not isinstance(n_eval, int) or n_iter != h + 1 \
+            or n_eval < 0:
+        raise ValueError(f"counters n_iter = {n_iter!r}, n_eval = {n_eval!r} for {h} "
+                         "generations")
+    return Checkpoint(fingerprint={str(k): _decode(v, arrays) for k, v in fingerprint.items()},
+                      population=dict(population), n_iter=n_iter, n_eval=n_eval,
+                      rng=_rng_from_json(body["rng"]), history=history, path=path)
+
+
+def _read_pickle(path: Path) -> Checkpoint:
+    """Unpickle a checkpoint of an older hardpoint (format versions 1 and 2). This runs any
+    code the file names: only for a file the user trusts."""
     try:
         with path.open("rb") as stream:
             state = _CheckpointUnpickler(stream).load()
     except Exception as exc:  # a truncated or foreign file: report, do not crash
-        raise InputError(str(path), "checkpoint", None, f"cannot be read ({exc})") from None
+        raise InputError(str(path), "checkpoint", None,
+                         f"cannot be read ({_one_line(exc)})") from None
     fmt = state.get("format") if isinstance(state, dict) else None
-    kind, version = _CHECKPOINT_FORMAT
-    if isinstance(fmt, tuple) and len(fmt) == 2 and fmt[0] == kind and fmt[1] not in (1, version):
+    if isinstance(fmt, tuple) and len(fmt) == 2 and fmt[0] == _CHECKPOINT_KIND \
+            and fmt[1] not in (1, 2):
         raise InputError(str(path), "format version", fmt[1],
-                         f"this hardpoint resumes version 1 and {version} checkpoints; "
+                         "this hardpoint resumes version 1 and 2 checkpoints; "
                          "start the run again without --resume")
-    if fmt == (kind, 1):  # the population was fingerprinted as "pop_size"
-        fp = dict(state.get("fingerprint", {}))
-        if "pop_size" in fp:
-            fp["population"] = fp.pop("pop_size")
-        state = {**state, "format": _CHECKPOINT_FORMAT, "fingerprint": fp}
-    elif fmt != _CHECKPOINT_FORMAT:
+    if fmt not in ((_CHECKPOINT_KIND, 1), _PICKLE_FORMAT):
         raise InputError(str(path), "format", None, "not a hardpoint NSGA-II checkpoint")
-    return dict(state)
+    assert isinstance(state, dict)
+    fingerprint = dict(state.get("fingerprint", {}))
+    if fmt == (_CHECKPOINT_KIND, 1) and "pop_size" in fingerprint:
+        fingerprint["population"] = fingerprint.pop("pop_size")
+    try:
+        return _snapshot(state["algorithm"], fingerprint, state["history"], path)
+    except Exception as exc:
+        raise InputError(str(path), "format", None,
+                         f"not a hardpoint NSGA-II checkpoint ({_one_line(exc)})") from None
+
+
+def _refused(pickle_path: Path) -> InputError:
+    return InputError(str(pickle_path), "format", "pickle",
+                      "refused: this is a checkpoint of an older hardpoint, and unpickling "
+                      "a file runs any code it holds; if you wrote it yourself, resume with "
+                      "--trust-checkpoint (its next checkpoint is written as "
+                      f"{pickle_path.stem}.npz), else start the run again without --resume")
+
+
+def find_checkpoint(folder: str | Path, name: str = CHECKPOINT_NAME, *,
+                    trust: bool = False) -> Path | None:
+    """The checkpoint a run resumed in ``folder`` reads: ``folder/name``, else the pickle of
+    an older hardpoint beside it (``.pkl``); None when there is neither.
+
+    Raises
+    ------
+    InputError
+        For a pickle without ``trust`` (unpickling runs code).
+    """
+    folder = Path(folder)
+    if not name.endswith(".pkl") and (folder / name).is_file():
+        return folder / name
+    legacy = folder / _legacy_name(name)
+    if not legacy.is_file():
+        return None
+    if not trust:
+        raise _refused(legacy)
+    return legacy
+
+
+def read_checkpoint(folder: str | Path, name: str = CHECKPOINT_NAME, *,
+                    trust: bool = False) -> Checkpoint:
+    """Load the checkpoint ``folder/name`` (default ``checkpoint.npz``) and check its hashes.
+
+    Without it, an older hardpoint's pickle beside it (``checkpoint.pkl``) is read when
+    ``trust`` is True, and refused otherwise.
+
+    Raises
+    ------
+    InputError
+        If there is no checkpoint, it is a pickle and not trusted, or the file is not a
+        hardpoint NSGA-II checkpoint, damaged or changed.
+    """
+    path = find_checkpoint(folder, name, trust=trust)
+    if path is None:
+        raise InputError("command line", "--resume", str(folder),
+                         f"no checkpoint {name} in this folder")
+    return _read_pickle(path) if path.suffix == ".pkl" else _read_npz(path)
 
 
 class _CheckpointUnpickler(pickle.Unpickler):
     """Finds :class:`GenerationRecord` in version 1 checkpoints, written when the driver
-    lived in ``hardpoint.optim.optimize``."""
+    lived in ``hardpoint.optim.optimize`` (trusted pickles only)."""
 
     def find_class(self, module: str, name: str) -> Any:
         if (module, name) == ("hardpoint.optim.optimize", "GenerationRecord"):
@@ -358,10 +715,48 @@ class _CheckpointUnpickler(pickle.Unpickler):
         return super().find_class(module, name)
 
 
+def _restore(algorithm: Any, checkpoint: Checkpoint) -> None:
+    """Put the population, counters and generator state of ``checkpoint`` into an algorithm
+    that has been set up (``algorithm.setup``) and not run."""
+    from pymoo.core.individual import Individual
+    from pymoo.core.population import Population
+
+    p = checkpoint.population
+    evaluated = set(algorithm.evaluator.evaluate_values_of)
+    individuals = []
+    for i in range(len(p["X"])):
+        ranks: dict[str, Any] = {"rank": int(p["rank"][i]),
+                                 "crowding": np.float64(p["crowding"][i])} \
+            if p["ranked"][i] else {}
+        individuals.append(Individual(
+            X=p["X"][i].copy(), F=p["F"][i].copy(), G=p["G"][i].copy(),
+            CV=p["CV"][i:i + 1].copy(), evaluated=set(evaluated), n_gen=int(p["n_gen"][i]),
+            n_iter=int(p["n_iter"][i]), **ranks))
+    algorithm.pop = Population.create(*individuals)
+    algorithm.off = None
+    algorithm.n_iter = int(checkpoint.n_iter)
+    algorithm.is_initialized = True
+    algorithm.start_time = time.time()
+    algorithm.evaluator.n_eval = int(checkpoint.n_eval)
+    algorithm.random_state.bit_generator.state = checkpoint.rng
+    algorithm._set_optimum()  # what pymoo computes after each generation
+
+
+def _check_shapes(checkpoint: Checkpoint, n_var: int, n_obj: int, n_constr: int) -> None:
+    p = checkpoint.population
+    got = (p["X"].shape[1], p["F"].shape[1], p["G"].shape[1])
+    if got != (n_var, n_obj, n_constr):
+        raise InputError(str(checkpoint.path), "population", f"{got}",
+                         f"need {n_var} variables, {n_obj} objectives and {n_constr} "
+                         "constraints; start the run again without --resume")
+
+
 def _same(a: Any, b: Any) -> bool:
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
         a, b = np.asarray(a), np.asarray(b)
         return a.shape == b.shape and bool(np.array_equal(a, b))
+    if isinstance(a, list | tuple) and isinstance(b, list | tuple):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
     return bool(a == b)
 
 
@@ -413,13 +808,17 @@ def minimize_nsga2(
         the box; the rest of the initial population is drawn uniformly in the box with a
         generator seeded by ``settings.seed``. At most ``settings.population`` rows are used.
     checkpoint_name : str
-        File name of the checkpoint in ``settings.checkpoint_folder``.
+        File name of the checkpoint in ``settings.checkpoint_folder``, ending in ``.npz``
+        (resuming reads the pickle of an older hardpoint of the same stem, ``.pkl``, only
+        with ``settings.trust_checkpoint``).
 
     Returns
     -------
     NSGA2Run
     """
     t0 = time.perf_counter()
+    if not checkpoint_name.endswith(".npz"):
+        raise ValueError(f"checkpoint_name must end in .npz, not {checkpoint_name!r}")
     xl_a, xu_a = check_box(xl, xu, "optimisation")
     pop_size, n_gen, seed = int(settings.population), int(settings.generations), int(settings.seed)
     start = _initial_population(initial_X, xl_a, xu_a, pop_size, seed)
@@ -430,25 +829,28 @@ def minimize_nsga2(
     problem = _batch_problem(function, xl_a, xu_a, n_obj, n_constr)
     history: list[GenerationRecord] = []
     resumed_from = 0
+    checkpoint: Checkpoint | None = None
     if settings.resume and folder is not None:
-        state = read_checkpoint(folder, checkpoint_name)
-        _check_fingerprint(folder / checkpoint_name, state["fingerprint"], full_fp)
-        algorithm = state["algorithm"]
-        algorithm.problem = problem
-        history = list(state["history"])
+        checkpoint = read_checkpoint(folder, checkpoint_name, trust=settings.trust_checkpoint)
+        _check_fingerprint(checkpoint.path, checkpoint.fingerprint, full_fp)
+        _check_shapes(checkpoint, len(xl_a), n_obj, n_constr)
+        history = list(checkpoint.history)
         resumed_from = len(history)
         if resumed_from > n_gen:
             raise InputError("command line", "--generations", n_gen,
                              f"the checkpoint already holds {resumed_from} generations")
-    else:
-        from pymoo.core.termination import NoTermination
+    from pymoo.core.termination import NoTermination
 
-        algorithm = _nsga2(pop_size, seed, start)
-        algorithm.setup(problem, termination=NoTermination(), verbose=False)
+    # a resumed run is set up as a fresh one, then given the checkpoint's state
+    algorithm = _nsga2(pop_size, seed, start)
+    algorithm.setup(problem, termination=NoTermination(), verbose=False)
+    if checkpoint is not None:
+        _restore(algorithm, checkpoint)
 
     def save() -> None:
         if folder is not None and history:
-            write_bytes(folder / checkpoint_name, _dump_state(algorithm, full_fp, history))
+            path = folder / checkpoint_name
+            write_bytes(path, _checkpoint_bytes(_snapshot(algorithm, full_fp, history, path)))
 
     with _StopFlag() if settings.handle_interrupt else _NoStop() as stop:
         while len(history) < n_gen and not stop.requested:
@@ -478,5 +880,6 @@ def minimize_nsga2(
     )
 
 
-__all__ = ["CHECKPOINT_NAME", "DEFAULT_NSGA2", "BatchFunction", "GenerationRecord", "NSGA2Run",
-           "NSGA2Settings", "minimize_nsga2", "read_checkpoint"]
+__all__ = ["CHECKPOINT_NAME", "DEFAULT_NSGA2", "LEGACY_CHECKPOINT_NAME", "BatchFunction",
+           "Checkpoint", "GenerationRecord", "NSGA2Run", "NSGA2Settings", "checkpoint_name",
+           "find_checkpoint", "minimize_nsga2", "read_checkpoint"]

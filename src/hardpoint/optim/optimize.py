@@ -42,11 +42,12 @@ from hardpoint.optim.feasibility import (
     next_steps,
 )
 from hardpoint.optim.nsga2 import (
-    CHECKPOINT_NAME,
     DEFAULT_NSGA2,
     GenerationRecord,
     NSGA2Run,
     NSGA2Settings,
+    checkpoint_name,
+    find_checkpoint,
     minimize_nsga2,
 )
 from hardpoint.values import by_value
@@ -778,7 +779,7 @@ def optimize(
         Population, generations, seed, checkpoints, resume, callback and Ctrl-C handling of
         each NSGA-II run (as :func:`~hardpoint.optim.nsga2.minimize_nsga2`); the seed also
         seeds the feasibility stage. Restart ``r`` runs with seed ``nsga2.seed + r`` and
-        checkpoints to ``checkpoint-<r>.pkl`` (restart 0: ``checkpoint.pkl``);
+        checkpoints to ``checkpoint-<r>.npz`` (restart 0: ``checkpoint.npz``);
         ``on_generation`` sees generations counted over all restarts.
     restarts : int
         Independent NSGA-II runs (seeds ``nsga2.seed .. nsga2.seed + restarts - 1``),
@@ -906,11 +907,12 @@ def optimize(
             if nsga2.on_generation is not None:
                 nsga2.on_generation(replace(record, n_gen=record.n_gen + offset))
 
-        name = CHECKPOINT_NAME if r == 0 else f"checkpoint-{r}.pkl"
+        name = checkpoint_name(r)
         folder = nsga2.checkpoint_folder
-        # a run interrupted in restart r left no checkpoint for the later restarts
-        resume_r = nsga2.resume and (r == 0 or (folder is not None
-                                                and (folder / name).is_file()))
+        # a run interrupted in restart r left no checkpoint for the later restarts (an
+        # untrusted pickle of an older hardpoint is refused here)
+        resume_r = nsga2.resume and (r == 0 or (folder is not None and find_checkpoint(
+            folder, name, trust=nsga2.trust_checkpoint) is not None))
         run = minimize_nsga2(
             evaluate, space.lower_mm, space.upper_mm, n_obj=len(objective_expressions),
             n_constr=len(g_names),
