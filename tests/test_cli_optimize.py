@@ -43,7 +43,7 @@ def run_all(tmp_path_factory) -> tuple[Path, str]:
 
 def test_writes_every_file(run_all) -> None:
     out, printed = run_all
-    for name in (*OUTPUTS, "checkpoint.pkl"):
+    for name in (*OUTPUTS, "checkpoint.npz"):
         assert (out / name).is_file(), name
     assert not [p for p in out.iterdir() if p.name.startswith(".")]  # no temporary files
     assert "comprehensive wear work" in printed and "change, %" in printed

@@ -187,14 +187,35 @@ def test_options_check_their_values() -> None:
 def test_a_checkpoint_of_another_format_version_gets_a_clear_error(tmp_path: Path) -> None:
     import pickle
 
-    from hardpoint.optim.nsga2 import CHECKPOINT_NAME, read_checkpoint
+    from hardpoint.optim.nsga2 import LEGACY_CHECKPOINT_NAME, read_checkpoint
 
-    (tmp_path / CHECKPOINT_NAME).write_bytes(pickle.dumps(
+    # the pickles of older hardpoints, read only when trusted
+    (tmp_path / LEGACY_CHECKPOINT_NAME).write_bytes(pickle.dumps(
         {"format": ("hardpoint-nsga2-checkpoint", 0)}))
     with pytest.raises(InputError, match=r"format version = 0: this hardpoint resumes version "
                                          r"1 and 2 checkpoints; start the run again without "
                                          r"--resume"):
+        read_checkpoint(tmp_path, trust=True)
+    (tmp_path / LEGACY_CHECKPOINT_NAME).write_bytes(pickle.dumps({"format": ("something", 1)}))
+    with pytest.raises(InputError, match="not a hardpoint NSGA-II checkpoint"):
+        read_checkpoint(tmp_path, trust=True)
+
+
+def test_an_npz_checkpoint_of_another_format_version_gets_a_clear_error(tmp_path: Path) -> None:
+    import io
+
+    from hardpoint.optim.nsga2 import CHECKPOINT_NAME, read_checkpoint
+
+    def write(manifest: object) -> None:
+        buffer = io.BytesIO()
+        np.savez(buffer, manifest=np.array(json.dumps(manifest)))
+        (tmp_path / CHECKPOINT_NAME).write_bytes(buffer.getvalue())
+
+    write({"kind": "hardpoint-nsga2-checkpoint", "version": 4})
+    with pytest.raises(InputError, match=r"format version = 4: this hardpoint resumes version "
+                                         r"3 .npz checkpoints; start the run again without "
+                                         r"--resume"):
         read_checkpoint(tmp_path)
-    (tmp_path / CHECKPOINT_NAME).write_bytes(pickle.dumps({"format": ("something", 1)}))
+    write({"kind": "something", "version": 3})
     with pytest.raises(InputError, match="not a hardpoint NSGA-II checkpoint"):
         read_checkpoint(tmp_path)

@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 from hardpoint.cli import main
+from hardpoint.errors import InputError
 from hardpoint.io.checks import (
     MAX_NAME_LENGTH,
     MAX_POPULATION,
@@ -243,7 +244,7 @@ def test_row5_ctrl_c_stops_optimize_with_130_and_the_resume_command(tmp_path: Pa
                    "--gen", "5000", "--restarts", "1", "--feasibility-starts", "0",
                    "--no-progress", "--out", "o", *FAST], tmp_path)
     deadline = time.time() + 120
-    while not (tmp_path / "o" / "checkpoint.pkl").exists() and time.time() < deadline:
+    while not (tmp_path / "o" / "checkpoint.npz").exists() and time.time() < deadline:
         time.sleep(0.2)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=300)
@@ -262,7 +263,7 @@ def test_row5_ctrl_c_in_the_search_stops_the_study_without_a_report(tmp_path: Pa
                      "feasibility_starts = 0\ncheckpoint_every = 5\n")
     proc = _spawn(["study", str(study), "--out", "o"], tmp_path)
     deadline = time.time() + 600
-    while not (tmp_path / "o" / "optimize" / "checkpoint.pkl").exists() \
+    while not (tmp_path / "o" / "optimize" / "checkpoint.npz").exists() \
             and time.time() < deadline:
         time.sleep(0.2)
     proc.send_signal(signal.SIGINT)
@@ -662,3 +663,223 @@ def test_row9_hostile_out_name_is_escaped_in_the_report(tmp_path: Path,
     assert status == 0, err
     page = (out / "report.html").read_text(encoding="utf-8")
     assert hostile not in page
+
+
+# ---------------------------------------------------------------- 17 checkpoints run no code
+
+class _Touch:
+    """Unpickled, it creates ``marker`` (and nothing else): a stand-in for hostile code."""
+
+    def __init__(self, marker: Path) -> None:
+        self.marker = marker
+
+    def __reduce__(self) -> tuple[object, ...]:
+        return (Path.touch, (self.marker,))
+
+
+def _constrained(X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two objectives, one constraint x0 + x1 >= 0.2 (as in test_optimize)."""
+    F = np.column_stack([X[:, 0], (1.0 + X[:, 1:].sum(axis=1)) * (1.0 - np.sqrt(X[:, 0]))])
+    return F, np.column_stack([0.2 - X[:, 0] - X[:, 1]])
+
+
+def _hard(X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """As :func:`_constrained` with x0 + x1 + x2 >= 2 (few random designs meet it)."""
+    return _constrained(X)[0], np.column_stack([2.0 - X.sum(axis=1)])
+
+
+def _run(settings, **changes):  # type: ignore[no-untyped-def]
+    from dataclasses import replace
+
+    from hardpoint.optim.nsga2 import minimize_nsga2
+
+    return minimize_nsga2(_constrained, np.zeros(3), np.ones(3), n_obj=2, n_constr=1,
+                          settings=replace(settings, **changes))
+
+
+def _same_run(a, b) -> None:  # type: ignore[no-untyped-def]
+    for name in ("X", "F", "G", "CV", "pop_X", "pop_F", "pop_G", "pop_CV"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+    assert a.n_eval == b.n_eval and len(a.history) == len(b.history)
+    for x, y in zip(a.history, b.history, strict=True):
+        assert (x.n_gen, x.n_eval, x.n_feasible, x.min_cv) == \
+            (y.n_gen, y.n_eval, y.n_feasible, y.min_cv)
+        assert np.array_equal(x.best_f, y.best_f, equal_nan=True)
+
+
+def test_row17_a_crafted_pickle_checkpoint_is_refused_without_running(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import pickle
+
+    marker = tmp_path / "ran"
+    folder = tmp_path / "handed"
+    folder.mkdir()
+    (folder / "checkpoint.pkl").write_bytes(pickle.dumps(_Touch(marker)))
+    pickle.loads(pickle.dumps(_Touch(tmp_path / "probe")))  # the file does what it says
+    assert (tmp_path / "probe").exists()
+    line = refused(capsys, "optimize", "--preset", "lunar-rover", "--resume", folder, *FAST)
+    assert f"{folder / 'checkpoint.pkl'}: format = 'pickle': refused" in line
+    assert "runs any code" in line and "--trust-checkpoint" in line
+    assert not marker.exists()
+    # the study's search: refused before any stage runs
+    (folder / "optimize").mkdir()
+    (folder / "optimize" / "checkpoint.pkl").write_bytes(pickle.dumps(_Touch(marker)))
+    line = refused(capsys, "study", "--preset", "lunar-rover", "--out", folder, "--resume")
+    assert "checkpoint.pkl: format = 'pickle': refused" in line
+    assert not marker.exists() and not (folder / "sweep").exists()
+    # nor read by the library without trust
+    from hardpoint.optim.nsga2 import NSGA2Settings
+
+    with pytest.raises(InputError, match="--trust-checkpoint") as info:
+        _run(NSGA2Settings(population=8, generations=3, handle_interrupt=False),
+             checkpoint_folder=folder, resume=True)
+    assert "\n" not in str(info.value) and not marker.exists()
+
+
+def test_row17_an_npz_with_an_object_array_is_refused_without_running(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import io
+
+    from hardpoint.optim.nsga2 import read_checkpoint
+
+    marker = tmp_path / "ran"
+    folder = tmp_path / "handed"
+    folder.mkdir()
+    buffer = io.BytesIO()
+    hostile = np.empty(1, dtype=object)
+    hostile[0] = _Touch(marker)
+    np.savez(buffer, manifest=np.array('{"kind": "hardpoint-nsga2-checkpoint", "version": 3}'),
+             pop_X=hostile)  # numpy pickles object arrays into the .npz
+    (folder / "checkpoint.npz").write_bytes(buffer.getvalue())
+    line = refused(capsys, "optimize", "--preset", "lunar-rover", "--resume", folder, *FAST)
+    assert f"{folder / 'checkpoint.npz'}: checkpoint = None: cannot be read" in line
+    assert "allow_pickle=False" in line
+    with pytest.raises(InputError, match="cannot be read"):
+        read_checkpoint(folder)
+    assert not marker.exists()
+
+
+def test_row17_a_changed_checkpoint_is_refused_with_one_line(tmp_path: Path) -> None:
+    import io
+    import json
+
+    from hardpoint.optim.nsga2 import NSGA2Settings, read_checkpoint
+
+    settings = NSGA2Settings(population=8, generations=3, seed=4, handle_interrupt=False,
+                             checkpoint_folder=tmp_path)
+    _run(settings)
+    path = tmp_path / "checkpoint.npz"
+    with np.load(path, allow_pickle=False) as data:
+        arrays = {k: data[k] for k in data.files}
+    assert all(a.dtype != object for a in arrays.values())
+    read_checkpoint(tmp_path)  # as written: reads
+
+    def write(changed: dict[str, np.ndarray]) -> None:
+        buffer = io.BytesIO()
+        np.savez(buffer, **changed)
+        path.write_bytes(buffer.getvalue())
+
+    manifest = json.loads(str(arrays["manifest"][()]))
+    x = arrays["pop_X"].copy()
+    x[0, 0] = np.nextafter(x[0, 0], 2.0)  # one design moved by one ulp
+    edited = {**manifest, "n_eval": manifest["n_eval"] + 1}
+    fingerprint = {**manifest, "fingerprint": {**manifest["fingerprint"], "seed": 5}}
+    for changed in ({**arrays, "pop_X": x},
+                    {**arrays, "manifest": np.array(json.dumps(edited))},
+                    {**arrays, "manifest": np.array(json.dumps(fingerprint))},
+                    {k: v for k, v in arrays.items() if k != "history_min_cv"}):
+        write(changed)
+        with pytest.raises(InputError, match=r"checkpoint.npz: sha256 = None: the checkpoint "
+                                             r"does not match its hashes") as info:
+            _run(settings, resume=True)
+        assert "\n" not in str(info.value)
+    path.write_bytes(path.read_bytes()[:200])  # truncated
+    with pytest.raises(InputError, match="cannot be read"):
+        read_checkpoint(tmp_path)
+
+
+def test_row17_resume_from_the_npz_checkpoint_is_bit_identical(tmp_path: Path) -> None:
+    from hardpoint.optim.nsga2 import NSGA2Settings
+
+    settings = NSGA2Settings(population=12, generations=14, seed=7, handle_interrupt=False)
+    full = _run(settings)
+    for k in (1, 5):  # right after the initial population, and later on
+        folder = tmp_path / str(k)
+        _run(settings, generations=k, checkpoint_folder=folder)
+        assert [p.name for p in folder.iterdir()] == ["checkpoint.npz"]
+        resumed = _run(settings, checkpoint_folder=folder, resume=True)
+        assert resumed.resumed_from == k
+        _same_run(resumed, full)
+    # the resumed run wrote its own checkpoint: resuming to more generations still matches
+    longer = _run(settings, generations=20)
+    _same_run(_run(settings, generations=20, checkpoint_folder=tmp_path / "5", resume=True),
+              longer)
+
+
+def test_row17_the_restored_algorithm_is_the_one_that_was_saved(tmp_path: Path) -> None:
+    """Every value of every design, the counters and the generator state come back."""
+    from pymoo.core.termination import NoTermination
+
+    from hardpoint.optim import nsga2
+
+    def set_up() -> object:
+        algorithm = nsga2._nsga2(10, 3)
+        algorithm.setup(nsga2._batch_problem(_hard, np.zeros(3), np.ones(3), 2, 1),
+                        termination=NoTermination(), verbose=False)
+        return algorithm
+
+    saved = set_up()
+    for _ in range(2):
+        saved.next()
+    feasible = saved.pop.get("FEAS").ravel()
+    assert feasible.any() and not feasible.all()  # infeasible designs have no rank
+    path = tmp_path / "checkpoint.npz"
+    path.write_bytes(nsga2._checkpoint_bytes(nsga2._snapshot(saved, {"seed": 3}, [
+        nsga2._record(saved, 2)] * 2, path)))
+    restored = set_up()
+    nsga2._restore(restored, nsga2.read_checkpoint(tmp_path))
+    assert (restored.n_iter, restored.evaluator.n_eval) == (saved.n_iter, saved.evaluator.n_eval)
+    assert restored.random_state.bit_generator.state == saved.random_state.bit_generator.state
+    assert len(restored.pop) == len(saved.pop)
+    for a, b in zip(restored.pop, saved.pop, strict=True):
+        va, vb = vars(a), vars(b)
+        assert va.keys() == vb.keys()
+        for key in va:
+            if isinstance(vb[key], np.ndarray):
+                assert va[key].dtype == vb[key].dtype and np.array_equal(va[key], vb[key]), key
+            else:
+                assert va[key] == vb[key], key
+    np.testing.assert_array_equal(restored.opt.get("X"), saved.opt.get("X"))
+    for _ in range(3):
+        saved.next()
+        restored.next()
+    np.testing.assert_array_equal(restored.pop.get("X"), saved.pop.get("X"))
+
+
+def test_row17_trust_checkpoint_reads_an_old_pickle_and_converts_it(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import pickle
+    from dataclasses import replace
+
+    from conftest import old_checkpoint_state
+    from hardpoint.optim.nsga2 import NSGA2Settings
+
+    settings = NSGA2Settings(population=8, generations=6, seed=2, handle_interrupt=False)
+    full = _run(settings)
+    state = old_checkpoint_state(_constrained, np.zeros(3), np.ones(3), n_obj=2, n_constr=1,
+                                 settings=replace(settings, generations=3))
+    (tmp_path / "checkpoint.pkl").write_bytes(pickle.dumps(state))
+    with pytest.raises(InputError, match="refused: this is a checkpoint of an older hardpoint"):
+        _run(settings, checkpoint_folder=tmp_path, resume=True)
+    resumed = _run(settings, checkpoint_folder=tmp_path, resume=True, trust_checkpoint=True)
+    assert resumed.resumed_from == 3
+    _same_run(resumed, full)
+    # converted: the next checkpoint is an .npz, read from now on without trust
+    assert (tmp_path / "checkpoint.npz").is_file()
+    again = _run(settings, generations=8, checkpoint_folder=tmp_path, resume=True)
+    assert again.resumed_from == 6
+    _same_run(again, _run(settings, generations=8))
+    # the command-line flag: only with --resume
+    line = refused(capsys, "optimize", "--preset", "lunar-rover", "--trust-checkpoint",
+                   "--out", tmp_path / "o", *FAST)
+    assert "--trust-checkpoint = True: only with --resume" in line

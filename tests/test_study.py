@@ -41,7 +41,7 @@ EXPECTED = {
     "fit": ["coefficients.csv", "fit_statistics.json", "surfaces.json",
             "pred_vs_actual_Cs.png"],
     "optimize": ["pareto.csv", "pareto.png", "chosen.toml", "summary.json", "camber.png",
-                 "toe.png", "history.png", "checkpoint.pkl"],
+                 "toe.png", "history.png", "checkpoint.npz"],
     "optimize_surrogate": ["pareto.csv", "chosen.toml", "summary.json"],
     "compare": ["wear_compare.csv", "wear.json"],
     "drive": ["drive_wear.json"],

@@ -115,10 +115,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                    help=f"a length this far outside a bound still meets it (default "
                         f"{TOLERANCE_MM:g})")
     p.add_argument("--checkpoint-every", type=int, default=CHECKPOINT_EVERY, metavar="N",
-                   help=f"write DIR/checkpoint.pkl every N generations (default "
+                   help=f"write DIR/checkpoint.npz every N generations (default "
                         f"{CHECKPOINT_EVERY})")
     p.add_argument("--resume", type=Path, metavar="DIR",
                    help="continue the run checkpointed in DIR (same corner and options)")
+    p.add_argument("--trust-checkpoint", action="store_true",
+                   help="with --resume: read DIR/checkpoint.pkl, the pickle checkpoint of an "
+                        "older hardpoint (refused otherwise: unpickling runs code; only for "
+                        "a file you wrote); the next checkpoint is written as checkpoint.npz")
     add_travel_arg(p)
     add_force_arg(p)
     p.add_argument("--out", type=Path, metavar="DIR", default=None,
@@ -197,6 +201,7 @@ def run(args: argparse.Namespace) -> int:
         objectives=objectives, weights=_weights(args.weights, objectives),
         population=args.population, generations=args.generations, seed=args.seed,
         checkpoint_every=args.checkpoint_every, resume=args.resume is not None,
+        trust_checkpoint=args.trust_checkpoint,
         travel=travel_from_args(args), restarts=args.restarts,
         feasibility_starts=args.feasibility_starts, tolerance=tolerance,
         robust=robust_settings_from_args(args))

@@ -73,17 +73,25 @@ def resume_command(args: argparse.Namespace, argv: Sequence[str]) -> str:
 
 def check_input_files(args: argparse.Namespace) -> None:
     """Check the files a command reads besides the corner before any work: a ``--resume``
-    folder holds a checkpoint; a selection or surfaces file is readable and of its kind."""
+    folder holds a checkpoint that can be read (not an untrusted pickle); a selection or
+    surfaces file is readable and of its kind."""
     from hardpoint.io.checks import check_input_file
 
     resume = getattr(args, "resume", None)
+    if getattr(args, "trust_checkpoint", False) and not resume:
+        raise InputError("command line", "--trust-checkpoint", True, "only with --resume")
     if isinstance(resume, Path):
-        from hardpoint.optim.nsga2 import CHECKPOINT_NAME
+        from hardpoint.optim.nsga2 import CHECKPOINT_NAME, find_checkpoint, read_checkpoint
 
-        if not (resume / CHECKPOINT_NAME).is_file():
+        # an untrusted pickle checkpoint is refused here, before any work, and so is a
+        # damaged or changed .npz one (reading it runs nothing)
+        found = find_checkpoint(resume, trust=getattr(args, "trust_checkpoint", False))
+        if found is None:
             raise InputError("command line", "--resume", str(resume),
                              f"no checkpoint there ({resume / CHECKPOINT_NAME}); give the "
                              "--out folder of an interrupted optimize run")
+        if found.suffix == ".npz":
+            read_checkpoint(resume)
     selection = getattr(args, "selection", None)
     if isinstance(selection, Path):
         from hardpoint.doe.sensitivity import Selection

@@ -39,6 +39,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     p.add_argument("--resume", action="store_true",
                    help="continue the NSGA-II runs from their checkpoints in DIR (after an "
                         "interruption, or with more generations); the other stages rerun")
+    p.add_argument("--trust-checkpoint", action="store_true",
+                   help="with --resume: read the pickle checkpoints (checkpoint*.pkl) of an "
+                        "older hardpoint (refused otherwise: unpickling runs code; only for "
+                        "files you wrote); the next checkpoints are written as .npz")
     p.add_argument("--figure-workers", metavar="N", type=int, default=FIGURE_WORKERS,
                    help="processes that draw the PNG figures while the stages compute "
                         f"(default {FIGURE_WORKERS}; 0: draw each where it is saved)")
@@ -134,7 +138,8 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         with executor_from_args(args) as executor:
-            finished = run_study(settings, args.out, resume=args.resume, log=print,
+            finished = run_study(settings, args.out, resume=args.resume,
+                                 trust_checkpoint=args.trust_checkpoint, log=print,
                                  on_stage=on_stage, on_done=on_done, executor=executor,
                                  figure_workers=args.figure_workers)
     finally:

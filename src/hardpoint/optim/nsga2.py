@@ -550,7 +550,8 @@ def _one_line(exc: BaseException) -> str:
 def _read_npz(path: Path) -> Checkpoint:
     """Read and check a ``.npz`` checkpoint; nothing in it is executed."""
     try:
-        loaded = np.load(path, allow_pickle=False)
+        # from memory: numpy leaves a file open when a damaged .npz fails to open
+        loaded = np.load(io.BytesIO(path.read_bytes()), allow_pickle=False)
     except Exception as exc:  # a truncated, foreign or pickled file: report, do not crash
         raise InputError(str(path), "checkpoint", None,
                          f"cannot be read ({_one_line(exc)})") from None

@@ -1,7 +1,7 @@
 """Stage ``optimize``: NSGA-II for small camber and toe change -> ``pareto.csv``,
 ``pareto.png``, ``chosen.toml``, ``summary.json``
 (:class:`~hardpoint.optim.summary.OptimizationSummary`), ``camber.png``, ``toe.png``,
-``history.png``, ``checkpoint.pkl`` and, when computed here, ``selection.json`` /
+``history.png``, ``checkpoint.npz`` and, when computed here, ``selection.json`` /
 ``surfaces.json``. Every reported value is exact: in surrogate mode the Pareto designs are
 re-simulated with the kinematics."""
 
@@ -26,7 +26,12 @@ from hardpoint.io.corner_file import dump
 from hardpoint.io.files import atomic_path
 from hardpoint.kinematics.sweep import Sweep, sweep
 from hardpoint.names import RESPONSES
-from hardpoint.optim.nsga2 import CHECKPOINT_NAME, GenerationRecord, NSGA2Settings
+from hardpoint.optim.nsga2 import (
+    CHECKPOINT_NAME,
+    GenerationRecord,
+    NSGA2Settings,
+    find_checkpoint,
+)
 from hardpoint.optim.optimize import (
     ExactModel,
     ModelOutput,
@@ -52,7 +57,7 @@ from hardpoint.tyre.wear import WearComparison, compare, wear_of_sweep
 
 OPTIMIZE_FILES = ("pareto.csv", "pareto.png", "chosen.toml", "chosen.sub", "summary.json",
                   "camber.png", "toe.png", "history.png")
-"""Files written into the output folder (and ``checkpoint.pkl``)."""
+"""Files written into the output folder (and ``checkpoint.npz``)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -194,7 +199,8 @@ def run_optimize(corner: Corner, options: OptimizeOptions, out: str | Path, *,
     for line in notes:
         log(line)
     if options.resume:
-        log(f"  resuming from {folder / CHECKPOINT_NAME}")
+        source = find_checkpoint(folder, trust=options.trust_checkpoint)
+        log(f"  resuming from {source or folder / CHECKPOINT_NAME}")
     travel = options.travel.samples_mm()
     plain = ExactModel(corner, travel)
     exact: ExactModel | SteeredModel | RobustModel = (
@@ -215,6 +221,7 @@ def run_optimize(corner: Corner, options: OptimizeOptions, out: str | Path, *,
         nsga2=NSGA2Settings(population=options.population, generations=options.generations,
                             seed=options.seed, checkpoint_folder=folder,
                             checkpoint_every=options.checkpoint_every, resume=options.resume,
+                            trust_checkpoint=options.trust_checkpoint,
                             on_generation=on_generation),
         model_id=model_id, restarts=options.restarts,
         feasibility_starts=0 if options.robust is not None else options.feasibility_starts,

@@ -189,6 +189,10 @@ class OptimizeOptions:
         mode; default: fitted here).
     resume : bool
         Continue from the checkpoint in the output folder.
+    trust_checkpoint : bool
+        With ``resume``, read the pickle checkpoint (``checkpoint.pkl``) of an older
+        hardpoint, which is refused otherwise (unpickling runs code); the run's next
+        checkpoint is written as ``checkpoint.npz``.
     restarts : int
         Independent NSGA-II runs (seeds ``seed, seed + 1, ...``), fronts merged.
     feasibility_starts : int
@@ -211,6 +215,7 @@ class OptimizeOptions:
     seed: int = d.SEED
     checkpoint_every: int = d.CHECKPOINT_EVERY
     resume: bool = False
+    trust_checkpoint: bool = False
     travel: Travel = field(default_factory=Travel)
     restarts: int = d.RESTARTS
     feasibility_starts: int = d.FEASIBILITY_STARTS

@@ -44,7 +44,7 @@ from hardpoint.optim.constraints import (
     configured,
     used_responses,
 )
-from hardpoint.optim.nsga2 import CHECKPOINT_NAME
+from hardpoint.optim.nsga2 import find_checkpoint
 from hardpoint.optim.robust import RobustSettings
 from hardpoint.optim.robust_report import BASELINE, NOMINAL_OPTIMUM, ROBUST_OPTIMUM
 from hardpoint.pipeline.analyses import run_analyses
@@ -122,11 +122,17 @@ def study_constraints(settings: StudySettings) -> ConstraintSet:
                       remove=[n for n in DEFAULT_CONSTRAINTS.names if n not in wanted])
 
 
-def study_stages(settings: StudySettings, out: str | Path, *,
-                 resume: bool = False) -> tuple[Stage, ...]:
+def study_stages(settings: StudySettings, out: str | Path, *, resume: bool = False,
+                 trust_checkpoint: bool = False) -> tuple[Stage, ...]:
     """The stages of the study ``settings`` writing into ``out``, with their options.
 
-    With ``resume``, an optimisation whose folder holds a checkpoint continues from it.
+    With ``resume``, an optimisation whose folder holds a checkpoint continues from it; a
+    pickle checkpoint of an older hardpoint is read only with ``trust_checkpoint``.
+
+    Raises
+    ------
+    InputError
+        With ``resume``, for a pickle checkpoint without ``trust_checkpoint``.
     """
     folder = Path(out)
     s = settings
@@ -159,7 +165,8 @@ def study_stages(settings: StudySettings, out: str | Path, *,
             constraints=study_constraints(s), objectives=s.objectives,
             weights=s.weights, population=s.population, generations=s.generations,
             seed=s.seed, checkpoint_every=s.checkpoint_every,
-            resume=resume and (folder / name / CHECKPOINT_NAME).is_file(), travel=travel,
+            resume=resume and find_checkpoint(folder / name, trust=trust_checkpoint) is not None,
+            trust_checkpoint=trust_checkpoint, travel=travel,
             restarts=s.restarts, feasibility_starts=s.feasibility_starts,
             tolerance=Tolerance(deg=s.tolerance_deg, mm=s.tolerance_mm),
             steered=None if s.steered_rack_mm is None else SteerGuards(
@@ -218,7 +225,7 @@ def _run_stage(stage: Stage, settings: StudySettings, out: Path, log: Log,
 
 
 def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
-              log: Log = quiet,
+              trust_checkpoint: bool = False, log: Log = quiet,
               on_stage: Callable[[int, int, Stage], None] | None = None,
               on_done: Callable[[int, int, Stage, Any, float], None] | None = None,
               executor: Executor | None = None,
@@ -232,6 +239,9 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
         The study folder.
     resume : bool
         Continue the NSGA-II runs from their checkpoints (the other stages rerun).
+    trust_checkpoint : bool
+        With ``resume``, read the pickle checkpoints of an older hardpoint (refused
+        otherwise: unpickling runs code); the next checkpoints are written as ``.npz``.
     log : callable
         Receives the lines the stages report while running.
     on_stage, on_done : callable, optional
@@ -257,7 +267,7 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
     """
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
-    stages = study_stages(settings, folder, resume=resume)
+    stages = study_stages(settings, folder, resume=resume, trust_checkpoint=trust_checkpoint)
     if figure_workers == 0:
         return _run_stages(settings, folder, stages, log, on_stage, on_done, executor)
     with FigurePool(figure_workers) as pool:
