@@ -718,9 +718,9 @@ def test_row17_a_crafted_pickle_checkpoint_is_refused_without_running(
     pickle.loads(pickle.dumps(_Touch(tmp_path / "probe")))  # the file does what it says
     assert (tmp_path / "probe").exists()
     line = refused(capsys, "optimize", "--preset", "lunar-rover", "--resume", folder, *FAST)
+    assert not marker.exists()
     assert f"{folder / 'checkpoint.pkl'}: format = 'pickle': refused" in line
     assert "runs any code" in line and "--trust-checkpoint" in line
-    assert not marker.exists()
     # the study's search: refused before any stage runs
     (folder / "optimize").mkdir()
     (folder / "optimize" / "checkpoint.pkl").write_bytes(pickle.dumps(_Touch(marker)))
