@@ -56,7 +56,7 @@ def _inputs(args: argparse.Namespace) -> list[Path]:
 
 def settings_of(args: argparse.Namespace) -> dict[str, Any]:
     """The arguments that set what a command computes (not where it writes)."""
-    skip = {"func", "out", "force", "no_progress", "resume"}
+    skip = {"func", "out", "force", "no_progress", "resume", "trust_checkpoint"}
     return {k: v for k, v in sorted(vars(args).items())
             if k not in skip and not k.startswith("_")}
 
