@@ -197,8 +197,8 @@ def test_the_delivered_design_is_the_rounded_one_and_judged_as_such(rover, small
 
 
 def test_the_summary_document_reads_back(small_stage, tmp_path) -> None:
-    result, br = small_stage
-    doc = BuildReadySummary.of(br, result.on_bound)
+    _, br = small_stage
+    doc = BuildReadySummary.of(br)
     path = doc.save(tmp_path / "build_ready.json")
     back = BuildReadySummary.load(path)
     assert back.to_dict() == json.loads(path.read_text())

@@ -39,6 +39,7 @@ class Series:
 DESIGNS: dict[str, Series] = {
     "baseline": Series("baseline", "baseline", "#1f4e99", "solid", 1.0),
     "chosen": Series("chosen", "chosen (exact mode)", "#d1495b", "solid", 0.55),
+    "nominal": Series("nominal", "on-paper optimum (nominal.toml)", "#f28e8e", "dash", 0.4),
     "surrogate": Series("surrogate", "chosen (surrogate mode)", "#2a9d8f", "dash", 0.55),
     "published": Series("published", "published optimised variant", "#8d6a9f", "dot", 0.55),
     "robust": Series("robust", "robust optimum", "#e08e0b", "dashdot", 0.55),

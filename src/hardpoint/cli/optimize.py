@@ -292,8 +292,9 @@ def build_ready_lines(br: BuildReadySummary) -> list[str]:
     near_d = d.near_limits(br.sigma)
     lines.append(f"within 1 sigma of a limit: on paper {len(near_n)} "
                  f"({', '.join(near_n) or 'none'}), delivered {len(near_d)} "
-                 f"({', '.join(near_d) or 'none'}); on a bound: on paper {len(n.on_bound)}, "
-                 f"delivered {len(d.on_bound)} of {len(br.variables)} coordinates")
+                 f"({', '.join(near_d) or 'none'}); within 0.1 mm of the box: on paper "
+                 f"{len(n.on_bound)}, delivered {len(d.on_bound)} of {len(br.variables)} "
+                 "coordinates")
     cost = br.margin_cost()
     lines.append("the margin cost: " + ", ".join(f"{k} {v:+.4f}" for k, v in cost.items())
                  + f" deg against the on-paper optimum (k = {br.k:.2f} sigma)")

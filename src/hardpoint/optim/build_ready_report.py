@@ -20,6 +20,10 @@ BUILD_READY_VERSION = 1
 DESIGNS = ("baseline", "nominal", "delivered")
 """The three designs of the document, in table order."""
 
+NEAR_BOX_MM = 0.1
+"""A coordinate within this distance of its box counts as on the box (a polish stops a
+few hundredths of a millimetre short of a bound it presses against)."""
+
 NARROW_SIGMA = 1.0
 """A constraint whose margin is below this many sigma of its build scatter is counted as
 near its limit."""
@@ -52,7 +56,8 @@ class Judgement:
     per_constraint : dict of str to float
         Share of built corners meeting each constraint on its own.
     on_bound : tuple of str
-        Coordinates on their box (``"<point>.<axis> (lower|upper)"``).
+        Coordinates within :data:`NEAR_BOX_MM` of their box in the delivered design's
+        variables (``"<point>.<axis> (lower|upper)"``).
     points : dict of str to list of float
         The drawing's hardpoints ``{name: [x, y, z]}``, mm.
     """
@@ -159,24 +164,28 @@ class BuildReadySummary(Document):
     VERSION: ClassVar[int] = BUILD_READY_VERSION
 
     @classmethod
-    def of(cls, br: BuildReadyResult, nominal_on_bound: tuple[str, ...]) -> BuildReadySummary:
-        """Summarise a build-ready stage (``nominal_on_bound``: the search's own list)."""
+    def of(cls, br: BuildReadyResult) -> BuildReadySummary:
+        """Summarise a build-ready stage."""
         checks = {"baseline": br.baseline_check, "nominal": br.nominal_check,
                   "delivered": br.delivered_check}
         names = {"baseline": br.baseline.name, "nominal": br.nominal.name,
                  "delivered": br.best.name}
         corners = {"baseline": br.baseline, "nominal": br.nominal, "delivered": br.best}
         space = br.space
-        pts = np.asarray(br.best.points)
-        delivered_on_bound = []
-        for v, lo, hi in zip(space.variables, space.lower_mm, space.upper_mm, strict=True):
-            x = float(pts[variable_index(v)])
-            if x <= lo + 1e-6:
-                delivered_on_bound.append(f"{v} (lower)")
-            elif x >= hi - 1e-6:
-                delivered_on_bound.append(f"{v} (upper)")
-        on_bound = {"baseline": (), "nominal": nominal_on_bound,
-                    "delivered": tuple(delivered_on_bound)}
+
+        def near_box(points: np.ndarray) -> tuple[str, ...]:
+            out = []
+            for v, lo, hi in zip(space.variables, space.lower_mm, space.upper_mm,
+                                 strict=True):
+                x = float(points[variable_index(v)])
+                if x <= lo + NEAR_BOX_MM:
+                    out.append(f"{v} (lower)")
+                elif x >= hi - NEAR_BOX_MM:
+                    out.append(f"{v} (upper)")
+            return tuple(out)
+
+        on_bound = {"baseline": (), "nominal": near_box(np.asarray(br.nominal.points)),
+                    "delivered": near_box(np.asarray(br.best.points))}
         designs = {}
         w = np.asarray(br.weights)
         for which in DESIGNS:
@@ -256,5 +265,6 @@ class BuildReadySummary(Document):
                 f"on-paper optimum {100 * n.yield_value:.2f} %")
 
 
-__all__ = ["BUILD_READY_KIND", "BUILD_READY_VERSION", "DESIGNS", "BuildReadySummary",
+__all__ = ["BUILD_READY_KIND", "BUILD_READY_VERSION", "DESIGNS", "NEAR_BOX_MM",
+           "BuildReadySummary",
            "Judgement"]

@@ -255,7 +255,7 @@ def run_optimize(corner: Corner, options: OptimizeOptions, out: str | Path, *,
             f"{options.build_ready.drawing_resolution_mm:g} mm")
         br = build_ready(result, options.build_ready, tolerances=tolerances_of(corner),
                          travel_mm=travel)
-        br_summary = BuildReadySummary.of(br, result.on_bound)
+        br_summary = BuildReadySummary.of(br)
         delivered = delivered_result(result, br)
     elif options.build_ready is not None and options.robust is None:
         log("  build-ready: skipped (no feasible design to start from)")

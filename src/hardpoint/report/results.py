@@ -23,6 +23,7 @@ from hardpoint.drive.report import DriveReport
 from hardpoint.drive.wear_report import DriveWearReport
 from hardpoint.errors import InputError
 from hardpoint.names import GUARD_RESPONSES
+from hardpoint.optim.build_ready_report import BuildReadySummary
 from hardpoint.optim.robust_report import RobustComparison
 from hardpoint.optim.summary import CHANGE_DEFINITION, OptimizationSummary
 
@@ -331,3 +332,9 @@ def operating_range_mm(drive: DriveReport, share: float = 0.005) -> tuple[float,
     hi_i = min(hi_i, len(h.contact_share) - 1)
     return float(h.edges[lo_i]), float(h.edges[hi_i + 1])
 
+
+
+def load_build_ready(folder: Path) -> BuildReadySummary | None:
+    """``folder/build_ready.json`` of an optimisation, or None when the stage did not run."""
+    path = folder / "build_ready.json"
+    return BuildReadySummary.load(path) if path.is_file() else None

@@ -21,6 +21,7 @@ from hardpoint.kinematics.outline import pose_outlines
 from hardpoint.kinematics.responses import baseline_kpi_deg
 from hardpoint.kinematics.sweep import sweep
 from hardpoint.names import POINTS, RESPONSE_DESCRIPTIONS, dv_number
+from hardpoint.optim.build_ready_report import NEAR_BOX_MM, BuildReadySummary
 from hardpoint.optim.constraints import parse_expression
 from hardpoint.optim.robust_report import (
     NOMINAL_OPTIMUM,
@@ -123,7 +124,11 @@ def summary(results: StudyResults, verdict: tuple[str, str]) -> report.Section:
         items.append(("feasibility stage", ("feasible" if f.feasible else "infeasible")
                       + (f"; binding: {', '.join(f.binding)}" if f.binding else ""),
                       "good" if f.feasible else "bad"))
-    items.append(("next step", next_step(opt), "" if opt.feasible else "warn"))
+    br = results.build_ready
+    if br is None:
+        items.append(("next step", next_step(opt), "" if opt.feasible else "warn"))
+    else:
+        items += build_ready_facts(br)
     for o in opt.objectives:
         floor = "" if o.floor is None else f"; constraint floor {o.floor:.4f}"
         items.append((f"{o.key} = {o.definition}",
@@ -157,10 +162,137 @@ def summary(results: StudyResults, verdict: tuple[str, str]) -> report.Section:
     items.append(("verification", verdict[0], verdict[1]))
     blocks: list[Any] = [report.Text(opt.decision, "good" if opt.feasible else "bad"),
                          report.Facts(items),
-                         report.Text(f"Design shown: the compromise of the {opt.mode}-mode "
-                                     f"optimisation ({opt.stage}/chosen.toml), re-simulated "
-                                     "exactly. Changes are after − before. " + PASSAGE)]
+                         report.Text("Design shown: "
+                                     + ("the build-ready design" if br is not None else
+                                        "the compromise")
+                                     + f" of the {opt.mode}-mode optimisation "
+                                     f"({opt.stage}/chosen.toml), re-simulated exactly"
+                                     + ("; the on-paper optimum is "
+                                        f"{opt.stage}/nominal.toml" if br is not None else "")
+                                     + ". Changes are after − before. " + PASSAGE)]
     return report.Section("Summary", blocks)
+
+
+# ------------------------------------------------------------------------- build-ready
+def build_ready_next_step(doc: BuildReadySummary) -> tuple[str, str]:
+    """What to do with the delivered design, from its yield, its margins and the
+    allocation (text, css)."""
+    d = doc.designs["delivered"]
+    if doc.met and d.yield_low >= doc.min_yield:
+        return "none needed: build-ready with margin (lower 95 % bound of the yield above " \
+               "the target)", "good"
+    if doc.tightenings:
+        t = doc.tightenings[0]
+        what = (f"tighten {t['coordinate']} from ±{t['from_mm']:g} to ±{t['to_mm']:g} mm "
+                f"(yield {100 * t['yield']:.2f} % [{100 * t['ci_low']:.2f}, "
+                f"{100 * t['ci_high']:.2f}])")
+        if not doc.met:
+            return f"not build-ready: {what}, or loosen the constraints", "bad"
+        return f"build-ready, but only just (lower 95 % bound below the target): {what}", \
+            "warn"
+    if not doc.met:
+        return "not build-ready: loosen the constraints or tighten the tolerances", "bad"
+    return "build-ready (the lower 95 % bound of the yield is below the target)", "warn"
+
+
+def build_ready_facts(doc: BuildReadySummary) -> list[tuple[str, str, str]]:
+    """Summary lines: the delivered design's yield beside the on-paper optimum's."""
+    d, n = doc.designs["delivered"], doc.designs["nominal"]
+    near_d, near_n = d.near_limits(doc.sigma), n.near_limits(doc.sigma)
+    objectives = "; ".join(f"{k} {n.objectives[k]:.4f} → {d.objectives[k]:.4f}"
+                           for k in d.objectives)
+    wear_n, wear_d = n.responses.get("W"), d.responses.get("W")
+    wear = "" if wear_n is None or wear_d is None else \
+        f"; W {wear_n:.1f} → {wear_d:.1f} N·mm"
+    step, css = build_ready_next_step(doc)
+    return [
+        ("yield as built", f"delivered {100 * d.yield_value:.2f} % [{100 * d.yield_low:.2f}, "
+         f"{100 * d.yield_high:.2f}] of {d.n} fresh corners ({doc.alignment}, "
+         f"{doc.tolerances}); on-paper optimum {100 * n.yield_value:.2f} %; target "
+         f"{100 * doc.min_yield:g} %", "good" if doc.met else "bad"),
+        ("on paper → delivered", objectives + wear + " (the margin's cost)", ""),
+        ("constraints within 1 σ of their limit",
+         f"delivered {len(near_d)} ({', '.join(near_d) or 'none'}); on paper {len(near_n)} "
+         f"({', '.join(near_n) or 'none'})", "warn" if near_d else "good"),
+        ("next step", step, css),
+    ]
+
+
+def build_ready(doc: BuildReadySummary) -> report.Section:
+    """The build-ready design beside the on-paper optimum and the baseline: objectives, wear,
+    guards, the margin of every constraint in sigma of its build scatter, the yield and the
+    tolerance allocation (``optimize/build_ready.json``)."""
+    names = ("baseline", "nominal", "delivered")
+    labels = ["baseline", "on paper (nominal.toml)", "delivered (chosen.toml)"]
+    designs = [doc.designs[k] for k in names]
+    rows: list[list[str]] = []
+    css: list[str] = []
+    for key in designs[2].objectives:
+        rows.append([key, *(f"{d.objectives[key]:.4f}" for d in designs)])
+        css.append("")
+    rows.append(["weighted objective (decision), deg", *(f"{d.weighted:.4f}" for d in designs)])
+    css.append("")
+    for key, label in (("W", "wear work W, N·mm"), ("recession_range_mm", "recession, mm"),
+                       ("caster_range_deg", "caster range, deg"),
+                       ("trail_min_mm", "smallest trail, mm"),
+                       ("scrub_change_max_mm", "scrub change, mm")):
+        vals = [d.responses.get(key) for d in designs]
+        rows.append([label, *("–" if v is None else f"{v:.3f}" for v in vals)])
+        css.append("")
+    rows.append([f"yield as built, % ({designs[2].n} fresh corners)",
+                 *(f"{100 * d.yield_value:.2f} [{100 * d.yield_low:.2f}, "
+                   f"{100 * d.yield_high:.2f}]" for d in designs)])
+    css.append("good" if doc.met else "bad")
+    rows.append([f"coordinates within {NEAR_BOX_MM:g} mm of the ±box of the "
+                 f"{len(doc.variables)} variables",
+                 *(str(len(d.on_bound)) for d in designs)])
+    css.append("")
+    table = report.Table("The baseline, the on-paper optimum and the delivered design",
+                         ["quantity", *labels], rows, row_css=css)
+    mrows, mcss = [], []
+    for name, sigma in doc.sigma.items():
+        cells = []
+        for d in designs:
+            m = d.margins.get(name)
+            cells.append("–" if m is None else f"{m:+.4f} ({m / sigma:+.1f} σ)"
+                         if sigma > 0 else f"{m:+.4f}")
+        share = designs[2].per_constraint.get(name)
+        top = doc.shares.get(name, {})
+        lead = ", ".join(f"{c} {100 * v:.0f} %" for c, v in list(top.items())[:2])
+        mrows.append([name, f"{sigma:.4f}", *cells,
+                      "–" if share is None else f"{100 * share:.2f}", lead])
+        dm = designs[2].margins.get(name, math.inf)
+        mcss.append("warn" if dm < sigma else "")
+    margins = report.Table(
+        "Margin of every constraint (its unit, and in σ of its build scatter at the delivered "
+        "design), the share of built corners meeting it, and the tolerances that drive it",
+        ["constraint", "σ as built", *labels, "delivered: met by, %", "largest tolerance shares"],
+        mrows, row_css=mcss)
+    cost = ", ".join(f"{k} {v:+.4f}" for k, v in doc.margin_cost().items())
+    text = (f"The on-paper optimum sits on its limits, so about half of its built corners "
+            f"fall outside each active one. The delivered design keeps every constraint "
+            f"{doc.k:.2f} σ of its build scatter inside its limits (σ from {doc.samples} "
+            f"common tolerance samples, SORA), rounded to the {doc.drawing_resolution_mm:g} mm "
+            f"drawing grid; the rounded design is the one simulated and judged here, over "
+            f"{designs[2].n} fresh samples. What the margin costs against the on-paper "
+            f"optimum: {cost} deg. Alignment model: "
+            + ("each built corner is aligned after assembly: its static camber (by a shim) "
+               "and toe (by the tie-rod length) are set back to the drawing's at the design "
+               "position; the links are as built." if doc.alignment == "aligned" else
+               "no adjustment: the wheel's spin axis turns with the knuckle as built, so "
+               "static camber and toe scatter too."))
+    blocks: list[Any] = [report.Text(doc.headline(), "good" if doc.met else "bad"),
+                         report.Text(text), table, margins]
+    for note in doc.notes:
+        blocks.append(report.Text(note, "warn"))
+    if doc.tightenings:
+        blocks.append(report.Table(
+            "Tolerances to tighten (each halved in turn, the yield re-measured on the same "
+            "fresh samples)", ["coordinate", "from, mm", "to, mm", "yield after, %"],
+            [[t["coordinate"], f"±{t['from_mm']:g}", f"±{t['to_mm']:g}",
+              f"{100 * t['yield']:.2f} [{100 * t['ci_low']:.2f}, {100 * t['ci_high']:.2f}]"]
+             for t in doc.tightenings]))
+    return report.Section("Build-ready design", blocks)
 
 
 # ------------------------------------------------------------------------------- curves

@@ -28,6 +28,7 @@ from hardpoint.io.corner_file import load as load_corner
 from hardpoint.io.corner_file import load_preset
 from hardpoint.io.study_file import ROBUST_STAGE, StudySettings
 from hardpoint.kinematics.sweep import Sweep, sweep
+from hardpoint.optim.build_ready_report import BuildReadySummary
 from hardpoint.optim.robust_report import RobustComparison
 from hardpoint.palette import Series
 from hardpoint.plotting import background
@@ -36,6 +37,7 @@ from hardpoint.report import sections
 from hardpoint.report.results import (
     Optimisation,
     load_analyses,
+    load_build_ready,
     load_drive,
     load_drive_wear,
     load_fit,
@@ -74,6 +76,7 @@ class StudyResults:
     drive_wear: DriveWearReport | None = None
     analyses: AnalysesSummary | None = None
     robust: RobustComparison | None = None
+    build_ready: BuildReadySummary | None = None
 
     @property
     def baseline(self) -> Design:
@@ -103,14 +106,22 @@ def load_results(settings: StudySettings, out: Path) -> StudyResults:
         if (folder / "summary.json").is_file():
             optimisations[stage] = load_optimisation(folder)
             corner = load_corner(folder / "chosen.toml")
-            designs.append(Design(palette.series(key), corner, sweep(corner, travel), stage))
+            label = ("build-ready (chosen.toml)" if key == "chosen"
+                     and (folder / "build_ready.json").is_file() else None)
+            designs.append(Design(palette.series(key, label), corner, sweep(corner, travel),
+                                  stage))
+            if key == "chosen" and (folder / "nominal.toml").is_file():
+                paper = load_corner(folder / "nominal.toml")
+                designs.append(Design(palette.series("nominal"), paper, sweep(paper, travel),
+                                      stage))
     if settings.corner_preset == "lunar-rover":
         pub = load_preset(PUBLISHED_VARIANT)
         designs.append(Design(palette.series("published"), pub, sweep(pub, travel)))
     return StudyResults(settings, out, tuple(designs), optimisations[settings.chosen_stage],
                         optimisations, load_drive(out / "drive"),
                         load_drive_wear(out / "drive"), load_analyses(out / "analyses"),
-                        load_robust(out / "robust"))
+                        load_robust(out / "robust"),
+                        load_build_ready(out / settings.chosen_stage))
 
 
 def build_sections(results: StudyResults, png_dir: Path) -> list[report.Section]:
@@ -121,6 +132,7 @@ def build_sections(results: StudyResults, png_dir: Path) -> list[report.Section]
         sections.summary(results, verification.verdict),
         sections.curves(results, png_dir),
         sections.chosen_design(results),
+        *([] if results.build_ready is None else [sections.build_ready(results.build_ready)]),
         *([] if results.robust is None else [sections.robust(results.robust, png_dir)]),
         verification.section,
         sections.geometry(results, png_dir, SLIDER_STEP_MM),

@@ -33,9 +33,10 @@ FloatArray = npt.NDArray[np.float64]
 
 CURVE_METRICS: tuple[str, ...] = (
     "camber_deg", "toe_deg", "caster_deg", "kpi_deg", "trail_mm", "scrub_radius_mm",
-    "half_track_change_mm",
+    "half_track_change_mm", "wheel_center_x_shift_mm",
 )
-"""The alignment curves the page draws against travel."""
+"""The alignment curves the page draws against travel (the last: the wheel recession, which
+the ``recession_range_mm`` guard holds)."""
 
 LABELS = ("baseline", "current")
 
