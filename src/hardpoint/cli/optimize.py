@@ -296,8 +296,9 @@ def build_ready_lines(br: BuildReadySummary) -> list[str]:
                  f"{len(n.on_bound)}, delivered {len(d.on_bound)} of {len(br.variables)} "
                  "coordinates")
     cost = br.margin_cost()
+    shift = f"k = {br.k:.2f} sigma" if br.met else "no shift met the target"
     lines.append("the margin cost: " + ", ".join(f"{k} {v:+.4f}" for k, v in cost.items())
-                 + f" deg against the on-paper optimum (k = {br.k:.2f} sigma)")
+                 + f" deg against the on-paper optimum ({shift})")
     for note in br.notes:
         lines.append(f"note: {note}")
     for t in br.tightenings:

@@ -433,8 +433,9 @@ class Allocation:
     tightenings: tuple[Tightening, ...] = ()
 
 
-TIGHTEN_MAX = 3
-"""At most this many tolerances are halved by the allocation."""
+TIGHTEN_MAX = 6
+"""At most this many halvings of a tolerance by the allocation (one coordinate may be
+halved more than once)."""
 
 
 def _coordinate_columns(tolerances: Tolerances) -> list[tuple[str, int, int]]:
@@ -467,6 +468,7 @@ def allocate(built: BuiltCorners, tolerances: Tolerances, points: FloatArray,
     tightenings: list[Tightening] = []
     current = built
     scale = {name: float(tolerances.scale_mm[rr, cc]) for name, rr, cc in cols}
+    full = dict(scale)
     now = current.judge(points, constraints)
     while now.low < min_yield and len(tightenings) < TIGHTEN_MAX:
         failing = {name: 1.0 - share for name, share in now.per_constraint.items()
@@ -476,9 +478,10 @@ def allocate(built: BuiltCorners, tolerances: Tolerances, points: FloatArray,
         score: dict[str, float] = {}
         for cname, fail in failing.items():
             for coord, share in shares.get(cname, {}).items():
-                score[coord] = score.get(coord, 0.0) + fail * share
-        done = {t.coordinate for t in tightenings}
-        pick = max((k for k in score if k not in done), key=lambda k: score[k], default=None)
+                # a halved tolerance keeps a quarter of its variance share
+                left = (scale[coord] / full[coord]) ** 2
+                score[coord] = score.get(coord, 0.0) + fail * share * left
+        pick = max(score, key=lambda k: score[k], default=None)
         if pick is None:
             break
         rr, cc = variable_index(pick)
@@ -609,7 +612,8 @@ def build_ready(result: OptimizationResult, settings: BuildReadySettings | None 
     found: dict[float, tuple[FloatArray, float]] = {}
     best_points, best_yield = round_to_grid(nominal_points, s.drawing_resolution_mm), -1.0
     space = result.space
-    for everything in (False, True):
+    every = len(result.space.variables) == len(DESIGN_VARIABLES)
+    for everything in ((True,) if every else (False, True)):
         space = _space_of(result, everything)
         problem = _Problem(exact, space, expressions, w)
         start = _x_of(space, nominal_points)
@@ -641,14 +645,15 @@ def build_ready(result: OptimizationResult, settings: BuildReadySettings | None 
                 best_points, best_yield = got
         found.update(met_here)
         if not met_here:
-            if not everything:
-                reach = (f"reach a yield of at most {100 * best_yield:.1f} %"
-                         if best_yield >= 0.0 else
-                         f"cannot keep every constraint {k0:.2f} sigma of its build scatter "
-                         "inside its limits")
-                notes.append(f"the {space.n_variables} variables of the search {reach} "
-                             f"(target {100 * s.min_yield:g} %); freed every hardpoint "
-                             "coordinate")
+            reach = (f"reach a yield of at most {100 * best_yield:.1f} %"
+                     if best_yield >= 0.0 else
+                     f"cannot keep every constraint {k0:.2f} sigma of its build scatter "
+                     "inside its limits")
+            notes.append(f"the {space.n_variables} variables "
+                         + ("of the search " if not everything else "")
+                         + f"{reach} (target {100 * s.min_yield:g} %)"
+                         + ("; freed every hardpoint coordinate" if not everything else
+                            "; see the tolerances to tighten"))
             continue
         break
     met = bool(found)

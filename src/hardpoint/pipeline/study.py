@@ -115,6 +115,10 @@ class StudyRun:
     figure_cpu_s: float = 0.0
 
 
+BUILD_READY_ROW = "  of which build-ready"
+"""The stage-time row of the build-ready stage, part of the optimisation stage above it."""
+
+
 def study_constraints(settings: StudySettings) -> ConstraintSet:
     """The study's constraints over the optimiser's defaults (removed, re-bounded, added)."""
     wanted = {c.name for c in settings.constraints}
@@ -298,9 +302,13 @@ def _run_stages(settings: StudySettings, folder: Path, stages: Sequence[Stage], 
             runs[stage.folder] = _run_stage(stage, settings, folder, log, executor)
         except HardpointError as exc:
             raise HardpointError(f"stage {k}/{n} ({stage.title}): {exc}") from exc
-        times.append((stage.title, time.perf_counter() - t0))
+        seconds = time.perf_counter() - t0
+        times.append((stage.title, seconds))
+        br = getattr(runs[stage.folder], "build_ready", None)
+        if br is not None:  # its share of the stage, on a row of its own
+            times.append((BUILD_READY_ROW, float(br.elapsed_s)))
         if on_done is not None:
-            on_done(k, n, stage, runs[stage.folder], times[-1][1])
+            on_done(k, n, stage, runs[stage.folder], seconds)
         result = getattr(runs[stage.folder], "result", None)
         if result is not None and getattr(result, "interrupted", False):
             # no later stage and no report from a partial stage: stop the study here
