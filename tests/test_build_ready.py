@@ -267,3 +267,20 @@ def test_a_design_file_records_its_baseline_and_tolerance_measures_against_it(
     assert "[baseline]" not in plain.read_text()
     assert tomllib.loads(f.read_text())["baseline"]["name"] == "lunar-rover"
     assert parse(tomllib.loads(f.read_text()), "x.toml").baseline_name == "lunar-rover"
+
+
+def test_an_unreachable_target_says_so_and_names_the_tolerances_to_tighten(small_stage) -> None:
+    """At +/-2 mm everywhere no design of the lunar rover reaches 99 %: the stage delivers
+    the highest-yield design it found, marked as such, and halves the tolerances that
+    drive the failing constraints, each halving re-measured."""
+    result, _ = small_stage
+    s = BuildReadySettings(samples=256, check_samples=512)
+    br = build_ready(result, s, tolerances=Tolerances.uniform(2.0))
+    assert not br.met and br.delivered is None
+    assert br.best.name.endswith("-best-yield")
+    assert any("tolerances to tighten" in note for note in br.notes)
+    assert br.allocation is not None and br.allocation.tightenings
+    yields = [br.delivered_check.value] + [t.yield_.value for t in br.allocation.tightenings]
+    assert yields[-1] > yields[0]
+    first = br.allocation.tightenings[0]
+    assert (first.from_mm, first.to_mm) == (2.0, 1.0)
