@@ -107,19 +107,21 @@ def test_aim_yield_adds_the_sampling_margin_of_the_check() -> None:
 
 
 # ------------------------------------------------------- yields against brute-force Monte Carlo
-def test_yield_of_built_corners_matches_the_sweep_path_sample_by_sample(rover) -> None:
+@pytest.mark.parametrize("alignment", ["aligned", "built"])
+def test_yield_of_built_corners_matches_the_sweep_path_sample_by_sample(rover,
+                                                                        alignment) -> None:
     """The stage's fused-kernel yield equals `hardpoint tolerance`'s (the Sweep path) on
     the same offsets, sample by sample, on a constraint set that about half the built
-    corners meet."""
+    corners meet, aligned or not."""
     cs = ConstraintSet((Constraint("Cs", "Cs", lower=-4.0, upper=-3.7817),
                         Constraint("Tx", "Tx", upper=9.80)))
     tol = Tolerances.uniform(0.5)
-    mc = run_tolerance(rover, tol, n_samples=512, seed=3, constraints=cs)
+    mc = run_tolerance(rover, tol, n_samples=512, seed=3, constraints=cs, alignment=alignment)
     offsets = np.zeros((512, 11, 3))
     for k, name in enumerate(tol.coordinates):
         point, axis = name.split(".")
         offsets[:, POINT_INDEX[point], "xyz".index(axis)] = mc.offsets[:, k]
-    built = BuiltCorners(rover, offsets)
+    built = BuiltCorners(rover, offsets, alignment=alignment)
     r, ok = built.responses(rover.points)
     passed, _ = meets_constraints(r, ok, cs)
     assert 0.2 < passed.mean() < 0.8

@@ -79,6 +79,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                         "preset name: Km and the scrub guard are measured against it "
                         "(default: the file's [baseline] table, which optimize writes into "
                         "chosen.toml and nominal.toml; else the design itself)")
+    p.add_argument("--alignment", choices=("aligned", "built"), default="aligned",
+                   help="built corners aligned after assembly, static camber by a shim and "
+                        "toe by the tie rod (default), or as built, unadjusted (the spin "
+                        "axis turns with the knuckle)")
     p.add_argument("--tolerance-mm", type=float, default=None, metavar="MM",
                    help="uniform ±MM on every coordinate, instead of the file's [tolerances] "
                         f"(default when the file has none: {MANUFACTURING_TOLERANCE_MM:g})")
@@ -223,6 +227,9 @@ def run(args: argparse.Namespace) -> int:
           f"coordinates ({where}), {args.method} contributions, seed {args.seed}, "
           f"{executor.description}")
     print(f"  {reference_note}")
+    print("  built corners " + ("aligned after assembly (static camber by a shim, toe by the "
+                                "tie rod)" if args.alignment == "aligned" else
+                                "as built, not aligned (--alignment built)"))
     progress = Progress(TextColumn("[bold]samples"), BarColumn(), MofNCompleteColumn(),
                         TimeElapsedColumn(), console=Console(stderr=True),
                         disable=args.no_progress or not sys.stderr.isatty())
@@ -237,7 +244,7 @@ def run(args: argparse.Namespace) -> int:
                                    sampler=args.sampler, method=args.method,
                                    constraints=constraints, travel_mm=travel,
                                    executor=executor, on_progress=on_progress,
-                                   reference=reference)
+                                   reference=reference, alignment=args.alignment)
     finally:
         executor.close()
     write_outputs(result, args.out)

@@ -177,11 +177,18 @@ class _BuiltCorners:
     corner: Corner
     travel_mm: FloatArray | None
     curves: bool
+    drawn: FloatArray | None = None
+    """The drawing's points (11, 3), mm, for built corners that are not aligned: their spin
+    axis turns with the knuckle (None: aligned after assembly)."""
 
     def __call__(self, pts: FloatArray) -> dict[str, npt.NDArray[Any]]:
+        from hardpoint.kinematics.alignment import as_built_alignment_deg
         from hardpoint.kinematics.responses import evaluate_points
 
-        responses, sweep = evaluate_points(self.corner, pts, self.travel_mm, names=RESPONSES)
+        static = (None if self.drawn is None
+                  else as_built_alignment_deg(self.corner, self.drawn, pts))
+        responses, sweep = evaluate_points(self.corner, pts, self.travel_mm, names=RESPONSES,
+                                           static_deg=static)
         assembles = np.asarray(np.asarray(sweep.ok, dtype=bool).all(axis=-1), dtype=bool)
         finite = np.asarray(np.all([np.isfinite(responses[r]) for r in RESPONSES], axis=0),
                             dtype=bool)
@@ -226,6 +233,9 @@ class SampleEvaluator:
     band_samples: int = BAND_SAMPLES
     reference: Corner | None = None
     """The baseline Km and the scrub guard are measured against (default ``corner``)."""
+    alignment: str = "aligned"
+    """``"aligned"``: static camber and toe set after assembly; ``"built"``: not adjusted,
+    the spin axis turns with the knuckle as built."""
 
     def __call__(self, chunk: FloatArray) -> dict[str, npt.NDArray[Any]]:
         return in_batches(self._batch, chunk, SUB_BATCH)
@@ -233,7 +243,9 @@ class SampleEvaluator:
     def _batch(self, chunk: FloatArray) -> dict[str, npt.NDArray[Any]]:
         index, offsets = chunk[:, 0], chunk[:, 1:]
         pts = apply_offsets(self.corner, self.tolerances, offsets)
-        out = _BuiltCorners(self.reference or self.corner, self.travel_mm, curves=True)(pts)
+        drawn = None if self.alignment == "aligned" else np.asarray(self.corner.points)
+        out = _BuiltCorners(self.reference or self.corner, self.travel_mm, curves=True,
+                            drawn=drawn)(pts)
         band = index < self.band_samples
         out["camber_deg"] = out["camber_deg"][band]
         out["toe_deg"] = out["toe_deg"][band]
@@ -244,13 +256,14 @@ def evaluate_samples(corner: Corner, tolerances: Tolerances, offsets: FloatArray
                      executor: Executor | None = None, *, travel_mm: npt.ArrayLike | None = None,
                      band_samples: int = BAND_SAMPLES,
                      on_progress: Callable[[int], None] | None = None,
-                     reference: Corner | None = None,
+                     reference: Corner | None = None, alignment: str = "aligned",
                      ) -> tuple[dict[str, npt.NDArray[Any]], ChunkPlan]:
     """Solve every sample (offsets (n, d) mm) in chunks on ``executor`` (default here);
     Km and the scrub guard against ``reference`` (default ``corner``)."""
     travel = None if travel_mm is None else np.asarray(travel_mm, dtype=np.float64)
     items = np.column_stack([np.arange(offsets.shape[0], dtype=np.float64), offsets])
-    function = SampleEvaluator(corner, tolerances, travel, band_samples, reference)
+    function = SampleEvaluator(corner, tolerances, travel, band_samples, reference,
+                               alignment)
     parts, plan = run_chunked(function, items, executor or InProcessExecutor(),
                               on_progress=on_progress)
     return concatenate(parts), plan
@@ -451,6 +464,9 @@ class ToleranceResult:
     seconds_per_sample: float
     chunk_size: int
     elapsed_s: float = field(default=math.nan)
+    alignment: str = "aligned"
+    reference: str = ""
+    """The name of the baseline Km and the scrub guard were measured against."""
 
     @property
     def n(self) -> int:
@@ -490,6 +506,8 @@ class ToleranceResult:
             "sampler": self.sampler,
             "seed": self.seed,
             "method": self.method,
+            "alignment": self.alignment,
+            "reference": self.reference,
             "tolerances": {c: self.tolerances.describe(c) for c in self.coordinates},
             "nominal": self.nominal,
             "responses": {name: s.as_dict() for name, s in self.stats.items()},
@@ -577,6 +595,7 @@ def run_tolerance(
     band_samples: int = BAND_SAMPLES,
     on_progress: Callable[[int, int], None] | None = None,
     reference: Corner | None = None,
+    alignment: str = "aligned",
 ) -> ToleranceResult:
     """Monte Carlo study of the manufacturing tolerances of ``corner``.
 
@@ -588,6 +607,10 @@ def run_tolerance(
         The baseline the design was optimised from: Km and the scrub guard are measured
         against it (default ``corner.reference()``: the recorded ``[baseline]``, else the
         design itself).
+    alignment : {"aligned", "built"}
+        Built corners aligned after assembly (static camber by a shim, toe by the tie rod:
+        the spin axis at the design position is the drawing's), or not adjusted (the spin
+        axis turns with the knuckle's best-fit rotation, so static camber and toe scatter).
     tolerances : Tolerances or None
         Default: ``corner.tolerances``, or uniform +/- :data:`DEFAULT_TOLERANCE_MM`.
     n_samples : int
@@ -636,10 +659,12 @@ def run_tolerance(
     offsets = offsets_from_unit(tol, u)
     total = offsets.shape[0]
     progress = None if on_progress is None else (lambda done: on_progress(done, total))
+    if alignment not in ("aligned", "built"):
+        raise InputError("tolerance", "alignment", alignment, "expected 'aligned' or 'built'")
     ref = reference if reference is not None else corner.reference()
     values, plan = evaluate_samples(corner, tol, offsets, executor, travel_mm=travel_mm,
                                     band_samples=band_samples, on_progress=progress,
-                                    reference=ref)
+                                    reference=ref, alignment=alignment)
     responses = {r: values[r] for r in RESPONSES}
     ok = values["ok"]
     failure = tuple(values["failure"].tolist())
@@ -674,7 +699,7 @@ def run_tolerance(
         constraint_limits=limits, method=method, sampler="saltelli" if method == "sobol"
         else sampler, seed=seed, executor=(executor or InProcessExecutor()).description,
         seconds_per_sample=plan.seconds_per_design, chunk_size=plan.chunk_size,
-        elapsed_s=time.perf_counter() - start,
+        elapsed_s=time.perf_counter() - start, alignment=alignment, reference=ref.name,
     )
 
 

@@ -20,8 +20,15 @@ Conventions (``docs/method.md``, SAE J670 meanings):
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import numpy.typing as npt
+
+from hardpoint.names import POINT_INDEX
+
+if TYPE_CHECKING:
+    from hardpoint.corner import Corner
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -145,3 +152,49 @@ def front_view_centres_mm(
     rc = np.cross(np.cross(p, ic), np.broadcast_to(np.array([1.0, 0.0, 0.0]), ic.shape))
     with np.errstate(divide="ignore", invalid="ignore"):
         return ic[..., :2] / ic[..., 2:3], rc[..., :2] / rc[..., 2:3]
+
+
+KNUCKLE_POINTS: tuple[str, ...] = ("lca_outer", "uca_outer", "tierod_outer", "wheel_center")
+"""The points fixed in the knuckle, whose best-fit rotation turns the spin axis of a built
+corner that was not aligned."""
+
+
+def knuckle_rotation(nominal: FloatArray, built: FloatArray) -> FloatArray:
+    """Best-fit rotations (Kabsch) of the knuckle points from the drawing to each built
+    corner.
+
+    Parameters
+    ----------
+    nominal : ndarray, shape (11, 3)
+        Drawn hardpoints, mm.
+    built : ndarray, shape (n, 11, 3)
+        Built hardpoints, mm.
+
+    Returns
+    -------
+    ndarray, shape (n, 3, 3)
+        Rotation matrices R with ``built_knuckle - centroid ~ R (nominal_knuckle - centroid)``.
+    """
+    rows = [POINT_INDEX[p] for p in KNUCKLE_POINTS]
+    a = nominal[rows] - nominal[rows].mean(axis=0)
+    b = built[:, rows] - built[:, rows].mean(axis=1, keepdims=True)
+    h = np.einsum("pi,npj->nij", a, b)
+    u, _, vt = np.linalg.svd(h)
+    d = np.sign(np.linalg.det(np.einsum("nji,nkj->nik", vt, u)))
+    fix = np.ones((built.shape[0], 3))
+    fix[:, 2] = d
+    return np.asarray(np.einsum("nji,nj,nkj->nik", vt, fix, u), dtype=np.float64)
+
+
+def as_built_alignment_deg(corner: Corner, nominal: FloatArray, built: FloatArray
+                           ) -> tuple[FloatArray, FloatArray]:
+    """Static camber and toe (deg, each (n,)) of built corners that were not aligned: the
+    drawing's spin axis turned with each knuckle's best-fit rotation."""
+    from hardpoint.kinematics.solver import design_spin_axis
+
+    w = corner.wheel
+    spin = design_spin_axis(np.radians(w.static_camber_deg), np.radians(w.static_toe_deg),
+                            corner.side)
+    turned = np.einsum("nij,j->ni", knuckle_rotation(nominal, built), spin)
+    side = 1.0 if corner.side == "left" else -1.0
+    return camber_deg(turned), toe_deg(turned, side)

@@ -228,6 +228,7 @@ def evaluate_points(
     derivatives: bool = False,
     names: Sequence[str] = PAPER_RESPONSES,
     tyre: TyreModel | None = None,
+    static_deg: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
 ) -> tuple[dict[str, FloatArray], Sweep]:
     """Responses of a batch of designs derived from ``corner`` (the baseline for ``Km``).
 
@@ -247,6 +248,8 @@ def evaluate_points(
         Responses to compute (default the paper's seven; :data:`RESPONSES` for all).
     tyre : TyreModel, optional
         Brush parameters for the wear responses; default ``TyreModel.from_corner(corner)``.
+    static_deg : (camber, toe), optional
+        Per-design static alignment, deg (see :func:`~hardpoint.kinematics.sweep.sweep_batch`).
 
     Returns
     -------
@@ -255,7 +258,8 @@ def evaluate_points(
         the stroke) and the batch sweep (whose ``failure`` says why).
     """
     wanted = check_names(names)
-    result = sweep_batch(corner, points, travel_mm, derivatives=derivatives)
+    result = sweep_batch(corner, points, travel_mm, derivatives=derivatives,
+                         static_deg=static_deg)
     scrub = (baseline_scrub_mm(corner, result.travel_mm)
              if "scrub_change_max_mm" in wanted else None)
     if tyre is None and any(n in WEAR_RESPONSES for n in wanted):

@@ -199,6 +199,7 @@ def sweep_batch(
     *,
     rack_mm: float = 0.0,
     derivatives: bool = True,
+    static_deg: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
 ) -> Sweep:
     """Sweep a batch of designs of ``corner`` through the stroke.
 
@@ -216,6 +217,9 @@ def sweep_batch(
     derivatives : bool
         Also compute camber gain, bump steer and motion ratio (two extra solves per point,
         at travel +/- :data:`DERIVATIVE_STEP_MM`); otherwise those metrics are NaN.
+    static_deg : (camber, toe), each float or array_like (n_designs,), optional
+        Static alignment that fixes each design's spin axis in its knuckle, deg (default
+        the corner's wheel: every design aligned to it).
 
     Returns
     -------
@@ -229,10 +233,12 @@ def sweep_batch(
         pts = pts[None]
     if not np.isfinite(rack_mm):
         raise InputError("sweep", "rack_mm", rack_mm, "must be finite")
+    camber, toe = ((corner.wheel.static_camber_deg, corner.wheel.static_toe_deg)
+                   if static_deg is None else static_deg)
+
     def solved(travel_points: FloatArray) -> Poses:
-        return solve(pts, travel_points, rack_mm=rack_mm,
-                     static_camber_deg=corner.wheel.static_camber_deg,
-                     static_toe_deg=corner.wheel.static_toe_deg, side=corner.side)
+        return solve(pts, travel_points, rack_mm=rack_mm, static_camber_deg=camber,
+                     static_toe_deg=toe, side=corner.side)
 
     n_t = travel.size
     if derivatives:

@@ -68,7 +68,12 @@ from hardpoint.doe.tolerance import (
     yield_of,
 )
 from hardpoint.errors import InputError
-from hardpoint.names import DESIGN_VARIABLES, POINT_INDEX, RESPONSES, variable_index
+from hardpoint.kinematics.alignment import (
+    KNUCKLE_POINTS,
+    as_built_alignment_deg,
+    knuckle_rotation,
+)
+from hardpoint.names import DESIGN_VARIABLES, RESPONSES, variable_index
 from hardpoint.optim.constraints import ConstraintSet
 from hardpoint.optim.feasibility import find_feasible, improve
 from hardpoint.optim.optimize import ExactModel, OptimizationResult, model_fg, objectives
@@ -79,8 +84,6 @@ BoolArray = npt.NDArray[np.bool_]
 Alignment = Literal["aligned", "built"]
 ALIGNMENTS: tuple[str, ...] = defaults.ALIGNMENTS
 
-KNUCKLE_POINTS: tuple[str, ...] = ("lca_outer", "uca_outer", "tierod_outer", "wheel_center")
-"""The points fixed in the knuckle, whose best-fit rotation turns the spin axis as built."""
 
 NEAR_SIGMA = 3.0
 """A constraint bound within this many sigma of its limit counts in the first k."""
@@ -156,48 +159,6 @@ def round_to_grid(points: npt.ArrayLike, resolution_mm: float) -> FloatArray:
     steps = np.rint(a / float(resolution_mm))
     flat = [float(Decimal(int(n)) * step) for n in steps.ravel()]
     return np.asarray(flat, dtype=np.float64).reshape(a.shape)
-
-
-def knuckle_rotation(nominal: FloatArray, built: FloatArray) -> FloatArray:
-    """Best-fit rotations (Kabsch) of the knuckle points from the drawing to each built
-    corner.
-
-    Parameters
-    ----------
-    nominal : ndarray, shape (11, 3)
-        Drawn hardpoints, mm.
-    built : ndarray, shape (n, 11, 3)
-        Built hardpoints, mm.
-
-    Returns
-    -------
-    ndarray, shape (n, 3, 3)
-        Rotation matrices R with ``built_knuckle - centroid ~ R (nominal_knuckle - centroid)``.
-    """
-    rows = [POINT_INDEX[p] for p in KNUCKLE_POINTS]
-    a = nominal[rows] - nominal[rows].mean(axis=0)
-    b = built[:, rows] - built[:, rows].mean(axis=1, keepdims=True)
-    h = np.einsum("pi,npj->nij", a, b)
-    u, _, vt = np.linalg.svd(h)
-    d = np.sign(np.linalg.det(np.einsum("nji,nkj->nik", vt, u)))
-    fix = np.ones((built.shape[0], 3))
-    fix[:, 2] = d
-    return np.asarray(np.einsum("nji,nj,nkj->nik", vt, fix, u), dtype=np.float64)
-
-
-def as_built_alignment_deg(corner: Corner, nominal: FloatArray, built: FloatArray
-                           ) -> tuple[FloatArray, FloatArray]:
-    """Static camber and toe (deg, each (n,)) of built corners that were not aligned: the
-    drawing's spin axis turned with each knuckle's best-fit rotation."""
-    from hardpoint.kinematics.alignment import camber_deg, toe_deg
-    from hardpoint.kinematics.solver import design_spin_axis
-
-    w = corner.wheel
-    spin = design_spin_axis(np.radians(w.static_camber_deg), np.radians(w.static_toe_deg),
-                            corner.side)
-    turned = np.einsum("nij,j->ni", knuckle_rotation(nominal, built), spin)
-    side = 1.0 if corner.side == "left" else -1.0
-    return camber_deg(turned), toe_deg(turned, side)
 
 
 @dataclass(frozen=True, eq=False)
