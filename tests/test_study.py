@@ -41,7 +41,8 @@ EXPECTED = {
     "fit": ["coefficients.csv", "fit_statistics.json", "surfaces.json",
             "pred_vs_actual_Cs.png"],
     "optimize": ["pareto.csv", "pareto.png", "chosen.toml", "summary.json", "camber.png",
-                 "toe.png", "history.png", "checkpoint.npz"],
+                 "toe.png", "history.png", "checkpoint.npz", "nominal.toml", "nominal.sub",
+                 "build_ready.json"],
     "optimize_surrogate": ["pareto.csv", "chosen.toml", "summary.json"],
     "compare": ["wear_compare.csv", "wear.json"],
     "drive": ["drive_wear.json"],
@@ -51,8 +52,8 @@ EXPECTED = {
     "report": ["geometry.png", "travel_curves.png", "wear_camber.png", "wear_toe.png",
                "pareto_optimize.png", "pareto_optimize_surrogate.png", "sensitivity.png"],
 }
-SECTIONS = ("Summary", "Curves through the stroke", "Chosen design", "Verification",
-            "3-D geometry", "Optimisation", "Sensitivity", "Response surfaces",
+SECTIONS = ("Summary", "Curves through the stroke", "Chosen design", "Build-ready design",
+            "Verification", "3-D geometry", "Optimisation", "Sensitivity", "Response surfaces",
             "Drive-weighted wear", "Standard analyses", "Appendix: corner, settings and run")
 
 
@@ -109,6 +110,27 @@ def test_report_is_self_contained(finished: Path) -> None:
     # results first: the summary precedes every figure, the settings come last
     assert text.index(">Summary</h2>") < text.index("lazy-plot")
     assert text.index(">Appendix: corner, settings and run</h2>") > text.index(">Sensitivity</h2>")
+
+
+def test_report_shows_the_build_ready_design_beside_the_on_paper_optimum(
+        finished: Path) -> None:
+    """The summary names the delivered design's yield with its interval and the on-paper
+    optimum's; the build-ready section has both designs' objectives and every constraint's
+    margin, all as written in build_ready.json."""
+    text = (finished / "report.html").read_text()
+    doc = json.loads((finished / "optimize" / "build_ready.json").read_text())
+    d, n = doc["designs"]["delivered"], doc["designs"]["nominal"]
+    summary = text[text.index(">Summary</h2>"):text.index(">Curves through the stroke</h2>")]
+    y = d["yield"]
+    assert (f"delivered {100 * y['value']:.2f} % [{100 * y['ci_low']:.2f}, "
+            f"{100 * y['ci_high']:.2f}]") in summary
+    assert f"on-paper optimum {100 * n['yield']['value']:.2f} %" in summary
+    section = text[text.index(">Build-ready design</h2>"):text.index(">Verification</h2>")]
+    for key, value in d["objectives"].items():
+        assert f"<td>{value:.4f}</td>" in section, key
+        assert f"<td>{n['objectives'][key]:.4f}</td>" in section, key
+    for name in doc["sigma"]:
+        assert f"<td>{name}</td>" in section, name
 
 
 def test_report_tables_carry_what_a_reader_needs(finished: Path) -> None:

@@ -273,10 +273,18 @@ def run_optimize(corner: Corner, options: OptimizeOptions, out: str | Path, *,
     dump(chosen, folder / "chosen.toml")
     write_beside(folder / "chosen.toml", ".sub")  # the same design as an ADAMS/Car subsystem
     summary.save(folder / "summary.json")
-    save(pareto_figure(result), folder / "pareto.png")
-    labels = [f"baseline {corner.name}", "chosen"]
-    save(curve_figure([before, after], labels, "camber_deg"), folder / "camber.png")
-    save(curve_figure([before, after], labels, "toe_deg"), folder / "toe.png")
+    delivered_F = None
+    if br_summary is not None and len(result.objectives) == 2:
+        d = br_summary.designs["delivered"].objectives
+        delivered_F = (d[result.objectives[0]], d[result.objectives[1]])
+    save(pareto_figure(result, delivered_F), folder / "pareto.png")
+    curves, labels = [before, after], [f"baseline {corner.name}", "chosen"]
+    if br_summary is not None:
+        curves = [before, after, sweep(nominal, travel)]
+        labels = [f"baseline {corner.name}", "build-ready (chosen.toml)",
+                  "on paper (nominal.toml)"]
+    save(curve_figure(curves, labels, "camber_deg"), folder / "camber.png")
+    save(curve_figure(curves, labels, "toe_deg"), folder / "toe.png")
     save(history_figure(result), folder / "history.png")
     extra: tuple[str, ...] = ()
     if isinstance(exact, RobustModel):

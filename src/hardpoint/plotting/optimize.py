@@ -29,11 +29,14 @@ def objective_label(result: OptimizationResult, j: int) -> str:
     return f"f{j + 1} = {text}" + (f", {extra}" if extra else "")
 
 
-def pareto_figure(result: OptimizationResult) -> Figure:
+def pareto_figure(result: OptimizationResult,
+                  delivered: tuple[float, float] | None = None) -> Figure:
     """The Pareto set in the objective plane, with the baseline and the chosen design.
 
     Left: the whole picture with the baseline; right: a close-up of the Pareto set.
     Feasible designs are filled, infeasible ones hollow; every value is exact.
+    ``delivered``: the objectives of the build-ready design, marked beside the search's
+    chosen (on-paper) design.
     """
     if len(result.objectives) != 2:
         return _objectives_figure(result)
@@ -51,8 +54,13 @@ def pareto_figure(result: OptimizationResult) -> Figure:
         if bad.size:
             ax.plot(F[bad, 0], F[bad, 1], "o", mfc="none", color=palette.INFEASIBLE, ms=5,
                     label=f"infeasible ({bad.size})")
+        on_paper = "chosen on paper (nominal.toml)" if delivered is not None else "chosen"
         ax.plot(F[c, 0], F[c, 1], "D", color=palette.DESIGNS["chosen"].color, ms=9, mec="k",
-                label="chosen" + ("" if result.any_feasible else " (least violating)"))
+                mfc="none" if delivered is not None else palette.DESIGNS["chosen"].color,
+                label=on_paper + ("" if result.any_feasible else " (least violating)"))
+        if delivered is not None:
+            ax.plot(*delivered, "D", color=palette.DESIGNS["chosen"].color, ms=9, mec="k",
+                    label="build-ready, delivered (chosen.toml)")
         ax.set_xlabel(objective_label(result, 0) + ", deg")
         ax.set_ylabel(objective_label(result, 1) + ", deg")
         ax.grid(True, alpha=0.3)
