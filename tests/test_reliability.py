@@ -662,3 +662,152 @@ def test_row9_hostile_out_name_is_escaped_in_the_report(tmp_path: Path,
     assert status == 0, err
     page = (out / "report.html").read_text(encoding="utf-8")
     assert hostile not in page
+
+
+# ---------------------------------------------------------------- serve: Host and Origin
+# (DNS rebinding: a page of another site makes its own name resolve to 127.0.0.1 and reads
+# the editor's answers; its requests carry its name in Host, its site in Origin)
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@pytest.fixture(scope="module")
+def served(tmp_path_factory: pytest.TempPathFactory):
+    """The real ``hardpoint serve`` in a subprocess on a free loopback port, started with
+    ``--host 127.1`` (a loopback address in the short spelling): its port and its log."""
+    import urllib.request
+
+    port = _free_port()
+    log = tmp_path_factory.mktemp("serve") / "server.log"
+    env = {**os.environ, "PYTHONPATH": str(SRC)}
+    with log.open("w") as sink:
+        proc = subprocess.Popen([sys.executable, "-m", "hardpoint.cli", "serve", "--preset",
+                                 "lunar-rover", "--host", "127.1", "--port", str(port)],
+                                env=env, stdout=sink, stderr=subprocess.STDOUT)
+    try:
+        deadline = time.monotonic() + 120
+        while True:
+            try:
+                with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=2):
+                    break
+            except OSError:
+                if proc.poll() is not None or time.monotonic() > deadline:
+                    pytest.fail(f"server did not start:\n{log.read_text()}")
+                time.sleep(0.2)
+        yield port, log
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+    assert "Traceback" not in log.read_text()
+
+
+def _http(port: int, method: str, path: str, headers: dict[str, str],
+          body: bytes | None = None) -> tuple[int, str, str]:
+    """One request to 127.0.0.1:port with exactly these headers (Host included): status,
+    content type and body text."""
+    import http.client
+
+    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
+    try:
+        conn.putrequest(method, path, skip_host=True, skip_accept_encoding=True)
+        for key, value in headers.items():
+            conn.putheader(key, value)
+        if body is not None:
+            conn.putheader("Content-Type", "application/json")
+            conn.putheader("Content-Length", str(len(body)))
+        conn.endheaders(body)
+        response = conn.getresponse()
+        return (response.status, response.getheader("Content-Type") or "",
+                response.read().decode("utf-8", "replace"))
+    finally:
+        conn.close()
+
+
+def _refused_403(answer: tuple[int, str, str], header: str) -> None:
+    status, kind, text = answer
+    assert status == 403, text[:300]
+    assert kind.startswith("text/plain")
+    assert len(text.strip().splitlines()) == 1 and header in text
+    assert "lunar-rover" not in text and "lca_outer" not in text  # no state, no corner
+
+
+def test_serve_answers_loopback_host_headers(served: tuple[int, Path]) -> None:
+    port, log = served
+    assert "warning" not in log.read_text()  # --host 127.1 is loopback: no network warning
+    for host in (f"127.0.0.1:{port}", "127.0.0.1", f"localhost:{port}", "LOCALHOST",
+                 f"127.1:{port}", "127.0.0.2", f"[::1]:{port}", "[::1]"):
+        status, _kind, text = _http(port, "GET", "/_dash-layout", {"Host": host})
+        assert status == 200, (host, text[:300])
+        assert "lunar-rover" in text and "lca_outer" in text  # the page's state and corner
+    status, _kind, text = _http(port, "GET", "/", {"Host": f"127.0.0.1:{port}"})
+    assert status == 200 and "<html" in text.lower()
+
+
+@pytest.mark.parametrize("host", ["evil.example:{port}", "evil.example", "localhost.evil.example",
+                                  "127.0.0.1.evil.example:{port}", "10.0.0.1:{port}",
+                                  "127.0.0.1 evil", "user@127.0.0.1", ""])
+def test_serve_refuses_other_host_headers_with_403(served: tuple[int, Path], host: str) -> None:
+    port, _log = served
+    header = host.format(port=port)
+    for path in ("/", "/_dash-layout", "/_dash-dependencies"):
+        _refused_403(_http(port, "GET", path, {"Host": header}), "Host")
+    _refused_403(_http(port, "POST", "/_dash-update-component",
+                       {"Host": header, "Origin": f"http://{header}"}, b"{}"), "Host")
+
+
+def _sliders_request(port: int) -> bytes:
+    """The body of the page's own slider callback (a normal, state-reading callback)."""
+    from hardpoint.serve import state as edit_state
+    from hardpoint.serve.client import callback_body, find_callback
+
+    status, _kind, text = _http(port, "GET", "/_dash-dependencies",
+                                {"Host": f"127.0.0.1:{port}"})
+    assert status == 200, text[:300]
+    dep = find_callback(json.loads(text), "sliders.children")
+    design = edit_state.design_json(edit_state.initial(load_preset("lunar-rover")))
+    body = callback_body(dep, {"dv-select.value": ["lca_outer.z"], "loaded.data": 0,
+                               "design.data": design}, {}, ["dv-select.value"])
+    return json.dumps(body).encode()
+
+
+def test_serve_checks_the_origin_of_state_changing_requests(served: tuple[int, Path]) -> None:
+    port, _log = served
+    body = _sliders_request(port)
+    host = {"Host": f"127.0.0.1:{port}"}
+    for origin in (None, f"http://127.0.0.1:{port}", f"http://localhost:{port}",
+                   f"https://127.1:{port}", f"http://[::1]:{port}"):
+        headers = host if origin is None else {**host, "Origin": origin}
+        status, _kind, text = _http(port, "POST", "/_dash-update-component", headers, body)
+        assert status == 200, (origin, text[:300])
+        assert "lca_outer.z" in text  # the slider the callback built
+    for origin in ("http://evil.example", f"http://evil.example:{port}", "null",
+                   "http://127.0.0.1:1", "http://127.0.0.1", f"ftp://127.0.0.1:{port}",
+                   f"http://127.0.0.1:{port}/path", f"http://127.0.0.1.evil.example:{port}"):
+        _refused_403(_http(port, "POST", "/_dash-update-component",
+                           {**host, "Origin": origin}, body), "Origin")
+    # a page load (GET) from another site's page under our own name is fine: it reads
+    # nothing the browser lets that site see
+    status, _kind, _text = _http(port, "GET", "/", {**host, "Origin": "http://evil.example"})
+    assert status == 200
+
+
+def test_serve_loopback_names() -> None:
+    from hardpoint.serve.limits import HostCheck, is_loopback_host
+
+    for name in ("localhost", "127.0.0.1", "127.1", "127.255.0.9", "[::1]", "::1",
+                 "::ffff:127.0.0.1", "0x7f.1"):
+        assert is_loopback_host(name), name
+    for name in ("evil.example", "10.0.0.1", "0.0.0.0", "127.0.0.1 evil", "128.0.0.1",
+                 "localhost.evil.example", "[::2]", ""):
+        assert not is_loopback_host(name), name
+    check = HostCheck("192.168.1.5")
+    assert check.host_problem("192.168.1.5:8050") is None
+    assert check.host_problem("192.168.1.6:8050") is not None
+    wildcard = HostCheck("0.0.0.0")
+    assert wildcard.host_problem("192.168.1.6:8050") is None  # an address is no rebound name
+    assert wildcard.host_problem("evil.example:8050") is not None

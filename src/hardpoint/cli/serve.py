@@ -3,15 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import ipaddress
 import socket
 import sys
 
 from hardpoint.cli.common import add_corner_args, corner_from_args
 from hardpoint.errors import InputError
 from hardpoint.optim.constraints import DEFAULT_CONSTRAINTS, configured, parse_bounds
-
-LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "::1")
+from hardpoint.serve.limits import is_loopback_host
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -44,14 +42,9 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("command line", "--port", args.port, "must be 1 .. 65535")
     if not 0.0 < args.range_mm < 1e4:
         raise InputError("command line", "--range-mm", args.range_mm, "must be in (0, 10000)")
-    if args.host not in LOOPBACK_HOSTS:
-        try:
-            loopback = ipaddress.ip_address(args.host).is_loopback
-        except ValueError:
-            loopback = False
-        if not loopback:
-            print(f"hardpoint serve: warning: listening on {args.host}: anyone who can reach "
-                  "this machine on that network can use the page", file=sys.stderr)
+    if not is_loopback_host(args.host):
+        print(f"hardpoint serve: warning: listening on {args.host}: anyone who can reach "
+              "this machine on that network can use the page", file=sys.stderr)
     constraints = configured(DEFAULT_CONSTRAINTS,
                              bounds=[parse_bounds(item) for item in args.constraint],
                              remove=args.no_constraint)
@@ -59,8 +52,9 @@ def run(args: argparse.Namespace) -> int:
     from hardpoint.serve.app import create_app  # Dash is imported only to serve
     from hardpoint.serve.app import run as serve_forever
 
-    serve_forever(create_app(corner, range_mm=args.range_mm, constraints=constraints),
-                  args.host, args.port)
+    app = create_app(corner, range_mm=args.range_mm, constraints=constraints, host=args.host,
+                     port=args.port)
+    serve_forever(app, args.host, args.port)
     return 0
 
 

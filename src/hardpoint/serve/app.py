@@ -7,7 +7,9 @@ whose request hooks give the size and rate caps. Only this module imports Dash.
 
 Every callback reads the design from the browser's store and checks it again
 (:func:`hardpoint.serve.state.from_json`); a request the page itself would never send is
-answered with 400, too many requests with 429, a body over the size cap with 413.
+answered with 400, too many requests with 429, a body over the size cap with 413, and a
+request under another host name than this machine's, or a state-changing one sent by a page
+of another site, with 403 (the DNS-rebinding guard, :class:`hardpoint.serve.limits.HostCheck`).
 """
 
 from __future__ import annotations
@@ -45,7 +47,7 @@ from hardpoint.serve.files import (
     corner_download,
     corner_from_upload,
 )
-from hardpoint.serve.limits import RateLimiter
+from hardpoint.serve.limits import HostCheck, RateLimiter
 
 log = logging.getLogger("hardpoint.serve")
 
@@ -302,9 +304,21 @@ def _check_callback_body(app: dash.Dash) -> None:
         raise BadRequest("changedPropIds must be a list of strings")
 
 
+SAFE_METHODS = ("GET", "HEAD")
+"""Methods that change nothing: their ``Origin`` header is not checked."""
+
+
+def _forbidden(reason: str) -> flask.Response:
+    """403 with a one-line plain-text reason."""
+    response = flask.Response(f"403 forbidden: {reason}\n", status=403, mimetype="text/plain")
+    response.headers["X-Content-Type-Options"] = "nosniff"
+    return response
+
+
 def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
                constraints: ConstraintSet = DEFAULT_CONSTRAINTS,
-               rate_per_s: float = DEFAULT_RATE_PER_S, burst: int = DEFAULT_BURST) -> dash.Dash:
+               rate_per_s: float = DEFAULT_RATE_PER_S, burst: int = DEFAULT_BURST,
+               host: str = "127.0.0.1", port: int | None = None) -> dash.Dash:
     """Build the Dash app editing ``corner``.
 
     Parameters
@@ -318,6 +332,12 @@ def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
         guards such as ``trail_min_mm``).
     rate_per_s, burst : float, int
         Request-rate cap per client address: sustained requests per second and burst size.
+    host : str
+        The address the server listens on (``--host``): requests whose ``Host`` header
+        names it or a loopback name are answered, any other with 403.
+    port : int, optional
+        The server's port, which the ``Origin`` header of a state-changing request must
+        name; default: the port the request came in on.
     """
     app = dash.Dash(__name__, title=f"hardpoint serve: {corner.name}",
                     update_title=None, serve_locally=True)
@@ -327,12 +347,22 @@ def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
     limiter = RateLimiter(rate_per_s, burst)
     update_path = app.config.routes_pathname_prefix + "_dash-update-component"
 
+    hosts = HostCheck(host)
+
     @server.before_request
-    def _guard() -> None:
+    def _guard() -> flask.Response | None:
+        request = flask.request
+        problem = hosts.host_problem(request.headers.get("Host"))
+        if problem is None and request.method not in SAFE_METHODS:
+            here = port if port is not None else int(request.environ.get("SERVER_PORT") or 0)
+            problem = hosts.origin_problem(request.headers.get("Origin"), here)
+        if problem is not None:
+            return _forbidden(problem)
         if not limiter.allow(flask.request.remote_addr or "?"):
             raise TooManyRequests("too many requests; slow down")
         if flask.request.path == update_path and flask.request.method == "POST":
             _check_callback_body(app)
+        return None
 
     @server.errorhandler(Exception)
     def _malformed(exc: Exception) -> Any:
