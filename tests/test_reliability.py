@@ -811,3 +811,134 @@ def test_serve_loopback_names() -> None:
     wildcard = HostCheck("0.0.0.0")
     assert wildcard.host_problem("192.168.1.6:8050") is None  # an address is no rebound name
     assert wildcard.host_problem("evil.example:8050") is not None
+
+
+# ---------------------------------------------------------------- one run per output folder
+
+LOCK_NAME = ".hardpoint.lock"
+"""The lock file of an output folder (hardpoint.io.lock.LOCK_NAME)."""
+
+
+def _dead_pid() -> int:
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    return dead.pid
+
+
+def _lock_record(pid: int, host: str | None = None) -> str:
+    import socket
+
+    return json.dumps({"pid": pid, "host": host or socket.gethostname(),
+                       "command": "optimize", "started": "2024-01-01 00:00:00"})
+
+
+@pytest.mark.slow
+def test_lock_a_second_run_into_the_folder_is_refused_with_the_pid(tmp_path: Path) -> None:
+    argv = ["optimize", "--preset", "lunar-rover", "--pop", "12", "--gen", "5000",
+            "--restarts", "1", "--feasibility-starts", "0", "--no-progress", "--out", "o",
+            *FAST]
+    first = _spawn(argv, tmp_path)
+    try:
+        deadline = time.time() + 120
+        while not (tmp_path / "o" / MANIFEST_NAME).exists() and time.time() < deadline:
+            time.sleep(0.1)
+        second = _spawn(argv, tmp_path)
+        out, err = second.communicate(timeout=120)
+        assert second.returncode == 2, err
+        assert "Traceback" not in out + err
+        lock = json.loads((tmp_path / "o" / LOCK_NAME).read_text())
+        assert lock["pid"] == first.pid and lock["command"] == "optimize"
+        assert err.strip().splitlines() == [
+            f"hardpoint optimize: error: command line: --out = 'o': in use by another "
+            f"hardpoint run: PID {first.pid} on host {lock['host']} (hardpoint optimize, "
+            f"since {lock['started']}); wait for it to end or give another folder"]
+        assert json.loads((tmp_path / "o" / LOCK_NAME).read_text()) == lock  # untouched
+        assert first.poll() is None  # the first run goes on
+        while not (tmp_path / "o" / "checkpoint.pkl").exists() and time.time() < deadline:
+            time.sleep(0.2)
+    finally:
+        first.send_signal(signal.SIGINT)
+        _first_out, first_err = first.communicate(timeout=300)
+    assert first.returncode == 130, first_err
+    assert not (tmp_path / "o" / LOCK_NAME).exists()  # released on Ctrl-C
+    manifest = json.loads((tmp_path / "o" / MANIFEST_NAME).read_text())
+    assert manifest["command"] == "optimize" and LOCK_NAME not in manifest["files"]
+
+
+def test_lock_a_stale_lock_of_a_dead_run_is_taken_over_with_a_note(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "o"
+    out.mkdir()
+    pid = _dead_pid()
+    (out / LOCK_NAME).write_text(_lock_record(pid))  # what a kill -9 leaves
+    status, _out, err = run(capsys, "sweep", "--preset", "lunar-rover", "--out", out, *FAST)
+    assert status == 0, err
+    notes = [ln for ln in err.splitlines() if "took over the stale lock" in ln]
+    assert len(notes) == 1 and f"PID {pid} on host" in notes[0] and "no longer runs" in notes[0]
+    assert notes[0].startswith("hardpoint sweep: note: ")
+    assert not (out / LOCK_NAME).exists()
+    assert LOCK_NAME not in json.loads((out / MANIFEST_NAME).read_text())["files"]
+
+
+def test_lock_is_removed_after_a_run_whatever_its_end(tmp_path: Path,
+                                                      capsys: pytest.CaptureFixture[str]
+                                                      ) -> None:
+    out = tmp_path / "o"
+    status, _out, err = run(capsys, "sweep", "--preset", "lunar-rover", "--out", out, *FAST)
+    assert status == 0, err
+    assert not (out / LOCK_NAME).exists()
+    assert "Traceback" not in err and "took over" not in err
+    m = json.loads((out / MANIFEST_NAME).read_text())
+    assert m["files"] == sorted(p.name for p in out.iterdir() if p.name != MANIFEST_NAME)
+    # a run failing inside the command (a corner that cannot assemble) releases it too
+    bad = tmp_path / "bad.toml"
+    bad.write_text(corner_text(replace={"uca_outer       = [1807.245, -675.35, 555.1]":
+                                        "uca_outer       = [1807.245, -520.0, 555.1]"}))
+    status, _out, err = run(capsys, "sweep", bad, "--out", out, *FAST)
+    assert status == 2 and "cannot" in err, err
+    assert not (out / LOCK_NAME).exists()
+
+
+@pytest.mark.parametrize("use_flock", [True, False])
+def test_lock_module_refuses_a_live_holder_and_takes_over_a_dead_one(tmp_path: Path,
+                                                                     use_flock: bool) -> None:
+    from hardpoint.errors import InputError
+    from hardpoint.io import lock as lock_module
+    from hardpoint.io.lock import lock_folder
+
+    assert lock_module.LOCK_NAME == LOCK_NAME
+
+    lock = lock_folder(tmp_path, "sweep", use_flock=use_flock)
+    record = json.loads((tmp_path / LOCK_NAME).read_text())
+    assert record["pid"] == os.getpid() and record["command"] == "sweep" and record["host"]
+    with pytest.raises(InputError, match=f"in use by another hardpoint run: PID {os.getpid()}"):
+        lock_folder(tmp_path, "sweep", use_flock=use_flock)
+    lock.release()
+    lock.release()  # idempotent
+    assert not (tmp_path / LOCK_NAME).exists()
+    # a dead PID of this host: taken over
+    dead = _dead_pid()
+    (tmp_path / LOCK_NAME).write_text(_lock_record(dead))
+    with lock_folder(tmp_path, "sweep", use_flock=use_flock) as taken:
+        assert taken.took_over is not None and taken.took_over.pid == dead
+        assert taken.note is not None and f"PID {dead}" in taken.note
+    assert not (tmp_path / LOCK_NAME).exists()
+    # another host's record cannot be checked: refused, with the file to remove
+    (tmp_path / LOCK_NAME).write_text(_lock_record(dead, host="elsewhere.example"))
+    with pytest.raises(InputError, match="cannot be checked from this host; remove"):
+        lock_folder(tmp_path, "sweep", use_flock=use_flock)
+    assert (tmp_path / LOCK_NAME).exists()
+
+
+def test_lock_exclusive_creation_refuses_a_live_pid(tmp_path: Path) -> None:
+    from hardpoint.errors import InputError
+    from hardpoint.io.lock import lock_folder
+
+    holder = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    try:
+        (tmp_path / LOCK_NAME).write_text(_lock_record(holder.pid))
+        with pytest.raises(InputError, match=f"PID {holder.pid} on host"):
+            lock_folder(tmp_path, "sweep", use_flock=False)
+    finally:
+        holder.kill()
+        holder.wait()

@@ -1,5 +1,6 @@
-"""How every sub-command runs: output folder checked before any work, ``manifest.json``
-kept, interruption and failure reported in one line (see :func:`run_command`)."""
+"""How every sub-command runs: output folder checked and locked before any work,
+``manifest.json`` kept, interruption and failure reported in one line (see
+:func:`run_command`)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from typing import Any
 
 from hardpoint.errors import InputError
 from hardpoint.io.checks import prepare_output_file, prepare_output_folder
+from hardpoint.io.lock import lock_folder
 from hardpoint.io.manifest import MANIFEST_NAME, OutputSet, fingerprint
 
 
@@ -102,8 +104,9 @@ def check_input_files(args: argparse.Namespace) -> None:
 
 
 def run_command(args: argparse.Namespace, argv: Sequence[str]) -> int:
-    """Check the output (folder created and write-tested, or a file refused if it exists
-    without ``--force``), keep ``manifest.json`` in the folder and run the command.
+    """Check the output (folder created, write-tested and locked against a second run, or
+    a file refused if it exists without ``--force``), keep ``manifest.json`` in the folder
+    and run the command.
 
     An interrupted run leaves ``"complete": false`` in the manifest; a run that failed
     before writing anything into a folder it created leaves nothing behind.
@@ -119,22 +122,33 @@ def run_command(args: argparse.Namespace, argv: Sequence[str]) -> int:
         return int(args.func(args))
     existed = folder.exists()
     prepare_output_folder(folder)
-    outputs = OutputSet.begin(folder, args.command, argv,
-                              fingerprint(settings_of(args), _inputs(args)),
-                              force=bool(getattr(args, "force", False)))
-    status = 1
+    remove = False
+    # one run per folder (hardpoint.io.lock): a second one is refused here, before it
+    # touches the manifest; the lock is released on every way out, Ctrl-C included
+    lock = lock_folder(folder, args.command)
     try:
-        status = int(args.func(args))
-        return status
+        if lock.note is not None:
+            print(f"hardpoint {args.command}: note: {lock.note}", file=sys.stderr)
+        outputs = OutputSet.begin(folder, args.command, argv,
+                                  fingerprint(settings_of(args), _inputs(args)),
+                                  force=bool(getattr(args, "force", False)))
+        status = 1
+        try:
+            status = int(args.func(args))
+            return status
+        finally:
+            complete = status == 0
+            files = outputs.finish(complete, defaulted=getattr(args, "_defaulted", ()))
+            if not files and not complete and outputs.previous is None:
+                remove = True
+            elif complete:
+                listed = ", ".join(files) if len(files) <= 16 else f"{len(files)} files"
+                print(f"files written in {folder}: {listed} (listed in {MANIFEST_NAME})",
+                      file=sys.stderr)  # stdout ends with the command's own outcome
     finally:
-        complete = status == 0
-        files = outputs.finish(complete, defaulted=getattr(args, "_defaulted", ()))
-        if not files and not complete and outputs.previous is None:
+        lock.release()
+        if remove:
             _remove_empty(folder, existed)
-        elif complete:
-            listed = ", ".join(files) if len(files) <= 16 else f"{len(files)} files"
-            print(f"files written in {folder}: {listed} (listed in {MANIFEST_NAME})",
-                  file=sys.stderr)  # stdout ends with the command's own outcome
 
 
 def _remove_empty(folder: Path, existed: bool) -> None:

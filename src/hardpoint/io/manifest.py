@@ -25,6 +25,7 @@ from typing import Any
 from hardpoint import __version__
 from hardpoint.errors import InputError
 from hardpoint.io.files import write_json
+from hardpoint.io.lock import LOCK_NAME
 
 MANIFEST_NAME = "manifest.json"
 KIND = "hardpoint-manifest"
@@ -99,7 +100,7 @@ class OutputSet:
         """Files created or changed since :meth:`begin` (relative paths, sorted)."""
         now = snapshot(self.folder)
         return sorted(p for p, s in now.items()
-                      if p != MANIFEST_NAME and self.before.get(p) != s)
+                      if p not in (MANIFEST_NAME, LOCK_NAME) and self.before.get(p) != s)
 
     def finish(self, complete: bool, defaulted: Sequence[str] = ()) -> list[str]:
         """Write the final manifest; return the files written."""
