@@ -676,29 +676,40 @@ def _free_port() -> int:
         return int(s.getsockname()[1])
 
 
+def _start_server(log: Path, *args: str, ignore_ctrl_c: bool = False
+                  ) -> tuple[subprocess.Popen[bytes], int]:
+    """The real ``hardpoint serve`` in a subprocess on a free loopback port, once it
+    answers (with ``ignore_ctrl_c``, SIGINT ignored as in a script's background job)."""
+    import urllib.request
+
+    port = _free_port()
+    env = {**os.environ, "PYTHONPATH": str(SRC)}
+    code = ("import signal, sys; signal.signal(signal.SIGINT, signal.SIG_IGN); "
+            "from hardpoint.cli import main; sys.exit(main())")
+    launch = [sys.executable, "-c", code] if ignore_ctrl_c else \
+        [sys.executable, "-m", "hardpoint.cli"]
+    with log.open("w") as sink:
+        proc = subprocess.Popen([*launch, "serve", "--preset", "lunar-rover", *args, "--port",
+                                 str(port)], env=env, stdout=sink, stderr=subprocess.STDOUT)
+    deadline = time.monotonic() + 120
+    while True:
+        try:
+            with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=2):
+                return proc, port
+        except OSError:
+            if proc.poll() is not None or time.monotonic() > deadline:
+                proc.kill()
+                pytest.fail(f"server did not start:\n{log.read_text()}")
+            time.sleep(0.2)
+
+
 @pytest.fixture(scope="module")
 def served(tmp_path_factory: pytest.TempPathFactory):
     """The real ``hardpoint serve`` in a subprocess on a free loopback port, started with
     ``--host 127.1`` (a loopback address in the short spelling): its port and its log."""
-    import urllib.request
-
-    port = _free_port()
     log = tmp_path_factory.mktemp("serve") / "server.log"
-    env = {**os.environ, "PYTHONPATH": str(SRC)}
-    with log.open("w") as sink:
-        proc = subprocess.Popen([sys.executable, "-m", "hardpoint.cli", "serve", "--preset",
-                                 "lunar-rover", "--host", "127.1", "--port", str(port)],
-                                env=env, stdout=sink, stderr=subprocess.STDOUT)
+    proc, port = _start_server(log, "--host", "127.1")
     try:
-        deadline = time.monotonic() + 120
-        while True:
-            try:
-                with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=2):
-                    break
-            except OSError:
-                if proc.poll() is not None or time.monotonic() > deadline:
-                    pytest.fail(f"server did not start:\n{log.read_text()}")
-                time.sleep(0.2)
         yield port, log
     finally:
         proc.terminate()
@@ -942,3 +953,57 @@ def test_lock_exclusive_creation_refuses_a_live_pid(tmp_path: Path) -> None:
     finally:
         holder.kill()
         holder.wait()
+
+
+# ---------------------------------------------------------------- SIGTERM like Ctrl-C
+
+@pytest.mark.slow
+def test_sigterm_stops_optimize_with_143_and_the_resume_command(tmp_path: Path) -> None:
+    proc = _spawn(["optimize", "--preset", "lunar-rover", "--variables", "all", "--pop", "12",
+                   "--gen", "5000", "--restarts", "1", "--feasibility-starts", "0",
+                   "--checkpoint-every", "5", "--no-progress", "--out", "o", *FAST], tmp_path)
+    deadline = time.time() + 120
+    while not (tmp_path / "o" / "checkpoint.pkl").exists() and time.time() < deadline:
+        time.sleep(0.2)
+    assert proc.poll() is None, proc.communicate()
+    proc.send_signal(signal.SIGTERM)
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 143, err
+    assert "Traceback" not in out + err
+    lines = err.strip().splitlines()
+    assert "hardpoint optimize: interrupted" in lines
+    resume = [ln for ln in lines if ln.startswith("hardpoint optimize: to continue: ")]
+    assert len(resume) == 1 and resume[0].endswith("--resume o"), err
+    # the same clean stop as Ctrl-C: the generation finished, checkpoint and partial
+    # results written, the run marked incomplete, the folder's lock released
+    assert "stopped after" in out and "continue with --resume o" in out
+    manifest = json.loads((tmp_path / "o" / MANIFEST_NAME).read_text())
+    assert manifest["complete"] is False and "checkpoint.pkl" in manifest["files"]
+    assert not (tmp_path / "o" / LOCK_NAME).exists()
+
+
+def test_sigterm_handler_is_restored_after_main(tmp_path: Path,
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    before = signal.getsignal(signal.SIGTERM)
+    status, _out, err = run(capsys, "sweep", "--preset", "lunar-rover", "--out",
+                            tmp_path / "o", *FAST)
+    assert status == 0, err
+    assert signal.getsignal(signal.SIGTERM) is before
+
+
+def test_sigterm_stops_the_server_even_where_ctrl_c_is_ignored(tmp_path: Path) -> None:
+    import socket
+
+    log = tmp_path / "server.log"
+    proc, port = _start_server(log, ignore_ctrl_c=True)
+    try:
+        proc.send_signal(signal.SIGTERM)
+        status = proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert status == 0, log.read_text()  # it stops serving, as on Ctrl-C
+    assert "Traceback" not in log.read_text()
+    with socket.socket() as probe:
+        assert probe.connect_ex(("127.0.0.1", port)) != 0  # no longer listens

@@ -3,18 +3,23 @@
 Each sub-command lives in its own module of this package and exposes
 ``add_parser(subparsers)``, which registers the sub-command and sets ``func`` to a
 ``run(args) -> int`` function. Every :class:`~hardpoint.errors.HardpointError` becomes a
-one-line message on stderr and exit status 2.
+one-line message on stderr and exit status 2. SIGTERM is handled like Ctrl-C (the same
+stop, message and resume command), with exit status 143.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import os
 import re
+import signal
 import sys
+import threading
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from types import FrameType
 
 from hardpoint import __version__
 from hardpoint.blas import one_blas_thread
@@ -70,9 +75,69 @@ def _one_line_warning(message: Warning | str, category: type[Warning], filename:
         print(f"hardpoint: note: {category.__name__}: {text}", file=sys.stderr)
 
 
+TERMINATED = 128 + 15
+"""Exit status of a run stopped by SIGTERM (as a shell reports a process killed by it)."""
+
+
+@contextlib.contextmanager
+def sigterm_as_ctrl_c() -> Iterator[list[int]]:
+    """Within the block, SIGTERM does what Ctrl-C (SIGINT) does at that moment: while the
+    NSGA-II driver's Ctrl-C handler is in force it is called, so the run stops after the
+    current generation (a second signal stops at once); elsewhere KeyboardInterrupt is
+    raised, as Python's Ctrl-C handler does. Yields a list that gets an entry per SIGTERM
+    received.
+
+    Only the driver's handler is called, not any SIGINT handler: another one may do nothing
+    (Python leaves SIGINT ignored in a background job of a script, and a library's handler
+    may wrap that), and SIGTERM must stop the run all the same.
+
+    Outside the main thread (where no handler can be installed) nothing changes; the
+    previous SIGTERM handler is restored at the end. A process forked inside the block
+    (a worker) ends on SIGTERM as usual.
+    """
+    received: list[int] = []
+    sigterm = getattr(signal, "SIGTERM", None)
+    if sigterm is None or threading.current_thread() is not threading.main_thread():
+        yield received
+        return
+    owner = os.getpid()
+
+    def handler(signum: int, frame: FrameType | None) -> None:
+        if os.getpid() != owner:  # a forked worker: end as SIGTERM asks
+            signal.signal(signum, signal.SIG_DFL)
+            os.kill(os.getpid(), signum)
+            return
+        received.append(signum)
+        on_ctrl_c = signal.getsignal(signal.SIGINT)
+        if callable(on_ctrl_c) and _is_search_stop(on_ctrl_c):
+            on_ctrl_c(signal.SIGINT, frame)
+        else:
+            raise KeyboardInterrupt
+
+    previous = signal.signal(sigterm, handler)
+    try:
+        yield received
+    finally:
+        signal.signal(sigterm, previous)
+
+
+def _is_search_stop(handler: object) -> bool:
+    """True if ``handler`` is the NSGA-II driver's first-Ctrl-C handler (a method of its
+    stop flag; looked up only if the driver is loaded)."""
+    nsga2 = sys.modules.get("hardpoint.optim.nsga2")
+    flag_type = getattr(nsga2, "_StopFlag", None)
+    return isinstance(flag_type, type) and isinstance(getattr(handler, "__self__", None),
+                                                      flag_type)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status (0 done, 2 refused input or failed
-    run, 130 interrupted, 141 output pipe closed)."""
+    run, 130 interrupted, 141 output pipe closed, 143 stopped by SIGTERM)."""
+    with sigterm_as_ctrl_c() as terminated:
+        return _main(argv, terminated)
+
+
+def _main(argv: Sequence[str] | None, terminated: list[int]) -> int:
     args: argparse.Namespace | None = None
     words = list(sys.argv[1:] if argv is None else argv)
     try:
@@ -85,7 +150,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             warnings.showwarning = _one_line_warning
             status = safety.run_command(args, words)
         if status == 130:
-            return safety.interrupted(args, words, KeyboardInterrupt())
+            return safety.interrupted(args, words, KeyboardInterrupt(),
+                                      TERMINATED if terminated else 130)
         return status
     except HardpointError as exc:
         corner_file = getattr(args, "file", None)
@@ -95,7 +161,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt as exc:
         from hardpoint.cli import safety
 
-        return safety.interrupted(args, words, exc)
+        return safety.interrupted(args, words, exc, TERMINATED if terminated else 130)
     except MemoryError:
         print(f"{_name(args)}: error: out of memory; reduce the travel points, the "
               "population or the distance (see docs/limits.md)", file=sys.stderr)

@@ -162,14 +162,15 @@ def _remove_empty(folder: Path, existed: bool) -> None:
 
 
 def interrupted(args: argparse.Namespace | None, argv: Sequence[str],
-                exc: BaseException) -> int:
-    """Report an interruption in one line (and how to continue); exit status 130."""
+                exc: BaseException, status: int = 130) -> int:
+    """Report an interruption in one line (and how to continue); return ``status`` (130
+    for Ctrl-C, 143 for SIGTERM)."""
     name = f"hardpoint {args.command}" if args is not None else "hardpoint"
     detail = f" ({exc})" if str(exc) else ""
     print(f"{name}: interrupted{detail}", file=sys.stderr)
     if args is not None:
         print(f"{name}: to continue: {resume_command(args, argv)}", file=sys.stderr)
-    return 130
+    return status
 
 
 __all__ = ["interrupted", "output_file", "output_folder", "resume_command", "run_command"]
