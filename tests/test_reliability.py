@@ -883,3 +883,347 @@ def test_row17_trust_checkpoint_reads_an_old_pickle_and_converts_it(
     line = refused(capsys, "optimize", "--preset", "lunar-rover", "--trust-checkpoint",
                    "--out", tmp_path / "o", *FAST)
     assert "--trust-checkpoint = True: only with --resume" in line
+
+# ---------------------------------------------------------------- serve: Host and Origin
+# (DNS rebinding: a page of another site makes its own name resolve to 127.0.0.1 and reads
+# the editor's answers; its requests carry its name in Host, its site in Origin)
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def _start_server(log: Path, *args: str, ignore_ctrl_c: bool = False
+                  ) -> tuple[subprocess.Popen[bytes], int]:
+    """The real ``hardpoint serve`` in a subprocess on a free loopback port, once it
+    answers (with ``ignore_ctrl_c``, SIGINT ignored as in a script's background job)."""
+    import urllib.request
+
+    port = _free_port()
+    env = {**os.environ, "PYTHONPATH": str(SRC)}
+    code = ("import signal, sys; signal.signal(signal.SIGINT, signal.SIG_IGN); "
+            "from hardpoint.cli import main; sys.exit(main())")
+    launch = [sys.executable, "-c", code] if ignore_ctrl_c else \
+        [sys.executable, "-m", "hardpoint.cli"]
+    with log.open("w") as sink:
+        proc = subprocess.Popen([*launch, "serve", "--preset", "lunar-rover", *args, "--port",
+                                 str(port)], env=env, stdout=sink, stderr=subprocess.STDOUT)
+    deadline = time.monotonic() + 120
+    while True:
+        try:
+            with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=2):
+                return proc, port
+        except OSError:
+            if proc.poll() is not None or time.monotonic() > deadline:
+                proc.kill()
+                pytest.fail(f"server did not start:\n{log.read_text()}")
+            time.sleep(0.2)
+
+
+@pytest.fixture(scope="module")
+def served(tmp_path_factory: pytest.TempPathFactory):
+    """The real ``hardpoint serve`` in a subprocess on a free loopback port, started with
+    ``--host 127.1`` (a loopback address in the short spelling): its port and its log."""
+    log = tmp_path_factory.mktemp("serve") / "server.log"
+    proc, port = _start_server(log, "--host", "127.1")
+    try:
+        yield port, log
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+    assert "Traceback" not in log.read_text()
+
+
+def _http(port: int, method: str, path: str, headers: dict[str, str],
+          body: bytes | None = None) -> tuple[int, str, str]:
+    """One request to 127.0.0.1:port with exactly these headers (Host included): status,
+    content type and body text."""
+    import http.client
+
+    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
+    try:
+        conn.putrequest(method, path, skip_host=True, skip_accept_encoding=True)
+        for key, value in headers.items():
+            conn.putheader(key, value)
+        if body is not None:
+            conn.putheader("Content-Type", "application/json")
+            conn.putheader("Content-Length", str(len(body)))
+        conn.endheaders(body)
+        response = conn.getresponse()
+        return (response.status, response.getheader("Content-Type") or "",
+                response.read().decode("utf-8", "replace"))
+    finally:
+        conn.close()
+
+
+def _refused_403(answer: tuple[int, str, str], header: str) -> None:
+    status, kind, text = answer
+    assert status == 403, text[:300]
+    assert kind.startswith("text/plain")
+    assert len(text.strip().splitlines()) == 1 and header in text
+    assert "lunar-rover" not in text and "lca_outer" not in text  # no state, no corner
+
+
+def test_serve_answers_loopback_host_headers(served: tuple[int, Path]) -> None:
+    port, log = served
+    assert "warning" not in log.read_text()  # --host 127.1 is loopback: no network warning
+    for host in (f"127.0.0.1:{port}", "127.0.0.1", f"localhost:{port}", "LOCALHOST",
+                 f"127.1:{port}", "127.0.0.2", f"[::1]:{port}", "[::1]"):
+        status, _kind, text = _http(port, "GET", "/_dash-layout", {"Host": host})
+        assert status == 200, (host, text[:300])
+        assert "lunar-rover" in text and "lca_outer" in text  # the page's state and corner
+    status, _kind, text = _http(port, "GET", "/", {"Host": f"127.0.0.1:{port}"})
+    assert status == 200 and "<html" in text.lower()
+
+
+@pytest.mark.parametrize("host", ["evil.example:{port}", "evil.example", "localhost.evil.example",
+                                  "127.0.0.1.evil.example:{port}", "10.0.0.1:{port}",
+                                  "127.0.0.1 evil", "user@127.0.0.1", ""])
+def test_serve_refuses_other_host_headers_with_403(served: tuple[int, Path], host: str) -> None:
+    port, _log = served
+    header = host.format(port=port)
+    for path in ("/", "/_dash-layout", "/_dash-dependencies"):
+        _refused_403(_http(port, "GET", path, {"Host": header}), "Host")
+    _refused_403(_http(port, "POST", "/_dash-update-component",
+                       {"Host": header, "Origin": f"http://{header}"}, b"{}"), "Host")
+
+
+def _sliders_request(port: int) -> bytes:
+    """The body of the page's own slider callback (a normal, state-reading callback)."""
+    from hardpoint.serve import state as edit_state
+    from hardpoint.serve.client import callback_body, find_callback
+
+    status, _kind, text = _http(port, "GET", "/_dash-dependencies",
+                                {"Host": f"127.0.0.1:{port}"})
+    assert status == 200, text[:300]
+    dep = find_callback(json.loads(text), "sliders.children")
+    design = edit_state.design_json(edit_state.initial(load_preset("lunar-rover")))
+    body = callback_body(dep, {"dv-select.value": ["lca_outer.z"], "loaded.data": 0,
+                               "design.data": design}, {}, ["dv-select.value"])
+    return json.dumps(body).encode()
+
+
+def test_serve_checks_the_origin_of_state_changing_requests(served: tuple[int, Path]) -> None:
+    port, _log = served
+    body = _sliders_request(port)
+    host = {"Host": f"127.0.0.1:{port}"}
+    for origin in (None, f"http://127.0.0.1:{port}", f"http://localhost:{port}",
+                   f"https://127.1:{port}", f"http://[::1]:{port}"):
+        headers = host if origin is None else {**host, "Origin": origin}
+        status, _kind, text = _http(port, "POST", "/_dash-update-component", headers, body)
+        assert status == 200, (origin, text[:300])
+        assert "lca_outer.z" in text  # the slider the callback built
+    for origin in ("http://evil.example", f"http://evil.example:{port}", "null",
+                   "http://127.0.0.1:1", "http://127.0.0.1", f"ftp://127.0.0.1:{port}",
+                   f"http://127.0.0.1:{port}/path", f"http://127.0.0.1.evil.example:{port}"):
+        _refused_403(_http(port, "POST", "/_dash-update-component",
+                           {**host, "Origin": origin}, body), "Origin")
+    # a page load (GET) from another site's page under our own name is fine: it reads
+    # nothing the browser lets that site see
+    status, _kind, _text = _http(port, "GET", "/", {**host, "Origin": "http://evil.example"})
+    assert status == 200
+
+
+def test_serve_loopback_names() -> None:
+    from hardpoint.serve.limits import HostCheck, is_loopback_host
+
+    for name in ("localhost", "127.0.0.1", "127.1", "127.255.0.9", "[::1]", "::1",
+                 "::ffff:127.0.0.1", "0x7f.1"):
+        assert is_loopback_host(name), name
+    for name in ("evil.example", "10.0.0.1", "0.0.0.0", "127.0.0.1 evil", "128.0.0.1",
+                 "localhost.evil.example", "[::2]", ""):
+        assert not is_loopback_host(name), name
+    check = HostCheck("192.168.1.5")
+    assert check.host_problem("192.168.1.5:8050") is None
+    assert check.host_problem("192.168.1.6:8050") is not None
+    wildcard = HostCheck("0.0.0.0")
+    assert wildcard.host_problem("192.168.1.6:8050") is None  # an address is no rebound name
+    assert wildcard.host_problem("evil.example:8050") is not None
+
+
+# ---------------------------------------------------------------- one run per output folder
+
+LOCK_NAME = ".hardpoint.lock"
+"""The lock file of an output folder (hardpoint.io.lock.LOCK_NAME)."""
+
+
+def _dead_pid() -> int:
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    return dead.pid
+
+
+def _lock_record(pid: int, host: str | None = None) -> str:
+    import socket
+
+    return json.dumps({"pid": pid, "host": host or socket.gethostname(),
+                       "command": "optimize", "started": "2024-01-01 00:00:00"})
+
+
+@pytest.mark.slow
+def test_lock_a_second_run_into_the_folder_is_refused_with_the_pid(tmp_path: Path) -> None:
+    argv = ["optimize", "--preset", "lunar-rover", "--pop", "12", "--gen", "5000",
+            "--restarts", "1", "--feasibility-starts", "0", "--no-progress", "--out", "o",
+            *FAST]
+    first = _spawn(argv, tmp_path)
+    try:
+        deadline = time.time() + 120
+        while not (tmp_path / "o" / MANIFEST_NAME).exists() and time.time() < deadline:
+            time.sleep(0.1)
+        second = _spawn(argv, tmp_path)
+        out, err = second.communicate(timeout=120)
+        assert second.returncode == 2, err
+        assert "Traceback" not in out + err
+        lock = json.loads((tmp_path / "o" / LOCK_NAME).read_text())
+        assert lock["pid"] == first.pid and lock["command"] == "optimize"
+        assert err.strip().splitlines() == [
+            f"hardpoint optimize: error: command line: --out = 'o': in use by another "
+            f"hardpoint run: PID {first.pid} on host {lock['host']} (hardpoint optimize, "
+            f"since {lock['started']}); wait for it to end or give another folder"]
+        assert json.loads((tmp_path / "o" / LOCK_NAME).read_text()) == lock  # untouched
+        assert first.poll() is None  # the first run goes on
+        while not (tmp_path / "o" / "checkpoint.pkl").exists() and time.time() < deadline:
+            time.sleep(0.2)
+    finally:
+        first.send_signal(signal.SIGINT)
+        _first_out, first_err = first.communicate(timeout=300)
+    assert first.returncode == 130, first_err
+    assert not (tmp_path / "o" / LOCK_NAME).exists()  # released on Ctrl-C
+    manifest = json.loads((tmp_path / "o" / MANIFEST_NAME).read_text())
+    assert manifest["command"] == "optimize" and LOCK_NAME not in manifest["files"]
+
+
+def test_lock_a_stale_lock_of_a_dead_run_is_taken_over_with_a_note(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "o"
+    out.mkdir()
+    pid = _dead_pid()
+    (out / LOCK_NAME).write_text(_lock_record(pid))  # what a kill -9 leaves
+    status, _out, err = run(capsys, "sweep", "--preset", "lunar-rover", "--out", out, *FAST)
+    assert status == 0, err
+    notes = [ln for ln in err.splitlines() if "took over the stale lock" in ln]
+    assert len(notes) == 1 and f"PID {pid} on host" in notes[0] and "no longer runs" in notes[0]
+    assert notes[0].startswith("hardpoint sweep: note: ")
+    assert not (out / LOCK_NAME).exists()
+    assert LOCK_NAME not in json.loads((out / MANIFEST_NAME).read_text())["files"]
+
+
+def test_lock_is_removed_after_a_run_whatever_its_end(tmp_path: Path,
+                                                      capsys: pytest.CaptureFixture[str]
+                                                      ) -> None:
+    out = tmp_path / "o"
+    status, _out, err = run(capsys, "sweep", "--preset", "lunar-rover", "--out", out, *FAST)
+    assert status == 0, err
+    assert not (out / LOCK_NAME).exists()
+    assert "Traceback" not in err and "took over" not in err
+    m = json.loads((out / MANIFEST_NAME).read_text())
+    assert m["files"] == sorted(p.name for p in out.iterdir() if p.name != MANIFEST_NAME)
+    # a run failing inside the command (a corner that cannot assemble) releases it too
+    bad = tmp_path / "bad.toml"
+    bad.write_text(corner_text(replace={"uca_outer       = [1807.245, -675.35, 555.1]":
+                                        "uca_outer       = [1807.245, -520.0, 555.1]"}))
+    status, _out, err = run(capsys, "sweep", bad, "--out", out, *FAST)
+    assert status == 2 and "cannot" in err, err
+    assert not (out / LOCK_NAME).exists()
+
+
+@pytest.mark.parametrize("use_flock", [True, False])
+def test_lock_module_refuses_a_live_holder_and_takes_over_a_dead_one(tmp_path: Path,
+                                                                     use_flock: bool) -> None:
+    from hardpoint.errors import InputError
+    from hardpoint.io import lock as lock_module
+    from hardpoint.io.lock import lock_folder
+
+    assert lock_module.LOCK_NAME == LOCK_NAME
+
+    lock = lock_folder(tmp_path, "sweep", use_flock=use_flock)
+    record = json.loads((tmp_path / LOCK_NAME).read_text())
+    assert record["pid"] == os.getpid() and record["command"] == "sweep" and record["host"]
+    with pytest.raises(InputError, match=f"in use by another hardpoint run: PID {os.getpid()}"):
+        lock_folder(tmp_path, "sweep", use_flock=use_flock)
+    lock.release()
+    lock.release()  # idempotent
+    assert not (tmp_path / LOCK_NAME).exists()
+    # a dead PID of this host: taken over
+    dead = _dead_pid()
+    (tmp_path / LOCK_NAME).write_text(_lock_record(dead))
+    with lock_folder(tmp_path, "sweep", use_flock=use_flock) as taken:
+        assert taken.took_over is not None and taken.took_over.pid == dead
+        assert taken.note is not None and f"PID {dead}" in taken.note
+    assert not (tmp_path / LOCK_NAME).exists()
+    # another host's record cannot be checked: refused, with the file to remove
+    (tmp_path / LOCK_NAME).write_text(_lock_record(dead, host="elsewhere.example"))
+    with pytest.raises(InputError, match="cannot be checked from this host; remove"):
+        lock_folder(tmp_path, "sweep", use_flock=use_flock)
+    assert (tmp_path / LOCK_NAME).exists()
+
+
+def test_lock_exclusive_creation_refuses_a_live_pid(tmp_path: Path) -> None:
+    from hardpoint.errors import InputError
+    from hardpoint.io.lock import lock_folder
+
+    holder = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    try:
+        (tmp_path / LOCK_NAME).write_text(_lock_record(holder.pid))
+        with pytest.raises(InputError, match=f"PID {holder.pid} on host"):
+            lock_folder(tmp_path, "sweep", use_flock=False)
+    finally:
+        holder.kill()
+        holder.wait()
+
+
+# ---------------------------------------------------------------- SIGTERM like Ctrl-C
+
+@pytest.mark.slow
+def test_sigterm_stops_optimize_with_143_and_the_resume_command(tmp_path: Path) -> None:
+    proc = _spawn(["optimize", "--preset", "lunar-rover", "--variables", "all", "--pop", "12",
+                   "--gen", "5000", "--restarts", "1", "--feasibility-starts", "0",
+                   "--checkpoint-every", "5", "--no-progress", "--out", "o", *FAST], tmp_path)
+    deadline = time.time() + 120
+    while not (tmp_path / "o" / "checkpoint.pkl").exists() and time.time() < deadline:
+        time.sleep(0.2)
+    assert proc.poll() is None, proc.communicate()
+    proc.send_signal(signal.SIGTERM)
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 143, err
+    assert "Traceback" not in out + err
+    lines = err.strip().splitlines()
+    assert "hardpoint optimize: interrupted" in lines
+    resume = [ln for ln in lines if ln.startswith("hardpoint optimize: to continue: ")]
+    assert len(resume) == 1 and resume[0].endswith("--resume o"), err
+    # the same clean stop as Ctrl-C: the generation finished, checkpoint and partial
+    # results written, the run marked incomplete, the folder's lock released
+    assert "stopped after" in out and "continue with --resume o" in out
+    manifest = json.loads((tmp_path / "o" / MANIFEST_NAME).read_text())
+    assert manifest["complete"] is False and "checkpoint.pkl" in manifest["files"]
+    assert not (tmp_path / "o" / LOCK_NAME).exists()
+
+
+def test_sigterm_handler_is_restored_after_main(tmp_path: Path,
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    before = signal.getsignal(signal.SIGTERM)
+    status, _out, err = run(capsys, "sweep", "--preset", "lunar-rover", "--out",
+                            tmp_path / "o", *FAST)
+    assert status == 0, err
+    assert signal.getsignal(signal.SIGTERM) is before
+
+
+def test_sigterm_stops_the_server_even_where_ctrl_c_is_ignored(tmp_path: Path) -> None:
+    import socket
+
+    log = tmp_path / "server.log"
+    proc, port = _start_server(log, ignore_ctrl_c=True)
+    try:
+        proc.send_signal(signal.SIGTERM)
+        status = proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert status == 0, log.read_text()  # it stops serving, as on Ctrl-C
+    assert "Traceback" not in log.read_text()
+    with socket.socket() as probe:
+        assert probe.connect_ex(("127.0.0.1", port)) != 0  # no longer listens

@@ -1,5 +1,6 @@
-"""How every sub-command runs: output folder checked before any work, ``manifest.json``
-kept, interruption and failure reported in one line (see :func:`run_command`)."""
+"""How every sub-command runs: output folder checked and locked before any work,
+``manifest.json`` kept, interruption and failure reported in one line (see
+:func:`run_command`)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from typing import Any
 
 from hardpoint.errors import InputError
 from hardpoint.io.checks import prepare_output_file, prepare_output_folder
+from hardpoint.io.lock import lock_folder
 from hardpoint.io.manifest import MANIFEST_NAME, OutputSet, fingerprint
 
 
@@ -110,8 +112,9 @@ def check_input_files(args: argparse.Namespace) -> None:
 
 
 def run_command(args: argparse.Namespace, argv: Sequence[str]) -> int:
-    """Check the output (folder created and write-tested, or a file refused if it exists
-    without ``--force``), keep ``manifest.json`` in the folder and run the command.
+    """Check the output (folder created, write-tested and locked against a second run, or
+    a file refused if it exists without ``--force``), keep ``manifest.json`` in the folder
+    and run the command.
 
     An interrupted run leaves ``"complete": false`` in the manifest; a run that failed
     before writing anything into a folder it created leaves nothing behind.
@@ -127,22 +130,33 @@ def run_command(args: argparse.Namespace, argv: Sequence[str]) -> int:
         return int(args.func(args))
     existed = folder.exists()
     prepare_output_folder(folder)
-    outputs = OutputSet.begin(folder, args.command, argv,
-                              fingerprint(settings_of(args), _inputs(args)),
-                              force=bool(getattr(args, "force", False)))
-    status = 1
+    remove = False
+    # one run per folder (hardpoint.io.lock): a second one is refused here, before it
+    # touches the manifest; the lock is released on every way out, Ctrl-C included
+    lock = lock_folder(folder, args.command)
     try:
-        status = int(args.func(args))
-        return status
+        if lock.note is not None:
+            print(f"hardpoint {args.command}: note: {lock.note}", file=sys.stderr)
+        outputs = OutputSet.begin(folder, args.command, argv,
+                                  fingerprint(settings_of(args), _inputs(args)),
+                                  force=bool(getattr(args, "force", False)))
+        status = 1
+        try:
+            status = int(args.func(args))
+            return status
+        finally:
+            complete = status == 0
+            files = outputs.finish(complete, defaulted=getattr(args, "_defaulted", ()))
+            if not files and not complete and outputs.previous is None:
+                remove = True
+            elif complete:
+                listed = ", ".join(files) if len(files) <= 16 else f"{len(files)} files"
+                print(f"files written in {folder}: {listed} (listed in {MANIFEST_NAME})",
+                      file=sys.stderr)  # stdout ends with the command's own outcome
     finally:
-        complete = status == 0
-        files = outputs.finish(complete, defaulted=getattr(args, "_defaulted", ()))
-        if not files and not complete and outputs.previous is None:
+        lock.release()
+        if remove:
             _remove_empty(folder, existed)
-        elif complete:
-            listed = ", ".join(files) if len(files) <= 16 else f"{len(files)} files"
-            print(f"files written in {folder}: {listed} (listed in {MANIFEST_NAME})",
-                  file=sys.stderr)  # stdout ends with the command's own outcome
 
 
 def _remove_empty(folder: Path, existed: bool) -> None:
@@ -156,14 +170,15 @@ def _remove_empty(folder: Path, existed: bool) -> None:
 
 
 def interrupted(args: argparse.Namespace | None, argv: Sequence[str],
-                exc: BaseException) -> int:
-    """Report an interruption in one line (and how to continue); exit status 130."""
+                exc: BaseException, status: int = 130) -> int:
+    """Report an interruption in one line (and how to continue); return ``status`` (130
+    for Ctrl-C, 143 for SIGTERM)."""
     name = f"hardpoint {args.command}" if args is not None else "hardpoint"
     detail = f" ({exc})" if str(exc) else ""
     print(f"{name}: interrupted{detail}", file=sys.stderr)
     if args is not None:
         print(f"{name}: to continue: {resume_command(args, argv)}", file=sys.stderr)
-    return 130
+    return status
 
 
 __all__ = ["interrupted", "output_file", "output_folder", "resume_command", "run_command"]
