@@ -1085,7 +1085,7 @@ def test_lock_a_second_run_into_the_folder_is_refused_with_the_pid(tmp_path: Pat
             f"since {lock['started']}); wait for it to end or give another folder"]
         assert json.loads((tmp_path / "o" / LOCK_NAME).read_text()) == lock  # untouched
         assert first.poll() is None  # the first run goes on
-        while not (tmp_path / "o" / "checkpoint.pkl").exists() and time.time() < deadline:
+        while not (tmp_path / "o" / "checkpoint.npz").exists() and time.time() < deadline:
             time.sleep(0.2)
     finally:
         first.send_signal(signal.SIGINT)
@@ -1183,7 +1183,7 @@ def test_sigterm_stops_optimize_with_143_and_the_resume_command(tmp_path: Path) 
                    "--gen", "5000", "--restarts", "1", "--feasibility-starts", "0",
                    "--checkpoint-every", "5", "--no-progress", "--out", "o", *FAST], tmp_path)
     deadline = time.time() + 120
-    while not (tmp_path / "o" / "checkpoint.pkl").exists() and time.time() < deadline:
+    while not (tmp_path / "o" / "checkpoint.npz").exists() and time.time() < deadline:
         time.sleep(0.2)
     assert proc.poll() is None, proc.communicate()
     proc.send_signal(signal.SIGTERM)
@@ -1198,7 +1198,7 @@ def test_sigterm_stops_optimize_with_143_and_the_resume_command(tmp_path: Path) 
     # results written, the run marked incomplete, the folder's lock released
     assert "stopped after" in out and "continue with --resume o" in out
     manifest = json.loads((tmp_path / "o" / MANIFEST_NAME).read_text())
-    assert manifest["complete"] is False and "checkpoint.pkl" in manifest["files"]
+    assert manifest["complete"] is False and "checkpoint.npz" in manifest["files"]
     assert not (tmp_path / "o" / LOCK_NAME).exists()
 
 
