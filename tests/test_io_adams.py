@@ -3,6 +3,7 @@ name variants, the left/right rules, parameters, and one error per kind of bad f
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -104,8 +105,9 @@ MM_OF = {
              22: 6705.6, 24: 7315.2, 28: 8534.4},
     "cm": {4: 40.0, 8: 80.0, 10: 100.0, 12: 120.0, 16: 160.0, 18: 180.0, 22: 220.0,
            24: 240.0, 28: 280.0},
-    "km": {4: 4e6, 8: 8e6, 10: 1e7, 12: 1.2e7, 16: 1.6e7, 18: 1.8e7, 22: 2.2e7, 24: 2.4e7,
-           28: 2.8e7},
+    # km: the box is written in thousandths (0.004 km ...): whole km lie beyond ±100 m
+    "km": {4: 4e3, 8: 8e3, 10: 1e4, 12: 1.2e4, 16: 1.6e4, 18: 1.8e4, 22: 2.2e4, 24: 2.4e4,
+           28: 2.8e4},
     "mm": {k: float(k) for k in (4, 8, 10, 12, 16, 18, 22, 24, 28)},
 }
 
@@ -160,10 +162,25 @@ def test_without_defaults_the_generic_data_are_named() -> None:
     assert any("hardpoint's generic defaults" in n and "--vehicle" in n for n in notes)
 
 
+KM_ROWS = re.sub(r"(?<=\s)(-?)(\d+)(?=\s|$)",
+                 lambda m: f"{m.group(1)}{int(m.group(2)) / 1000!r}", BOX_ROWS, flags=re.M)
+"""The box in thousandths of a km (0.004 km = 4000 mm)."""
+
+
 @pytest.mark.parametrize("unit", ["mm", "cm", "km", "inch", "foot"])
 def test_length_units_convert_exactly(unit: str) -> None:
-    corner = adams(box_text(length=unit)).corner
+    rows = KM_ROWS if unit == "km" else BOX_ROWS
+    # a box 3 ft or 28 m across is no vehicle's corner: the size check is switched off
+    skip = ("size",) if unit in ("km", "foot") else ()
+    corner = adams(box_text(rows, length=unit), skip_checks=skip).corner
     assert np.array_equal(corner.points, box_points(unit))
+    if skip:
+        assert "did you give inches" in error(box_text(rows, length=unit))
+
+
+def test_whole_km_lie_beyond_the_coordinate_bound() -> None:
+    message = error(box_text(length="km"))
+    assert "within ±100000 mm" in message and "LENGTH = 'km'" in message
 
 
 def test_metres() -> None:

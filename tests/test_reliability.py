@@ -883,3 +883,99 @@ def test_row17_trust_checkpoint_reads_an_old_pickle_and_converts_it(
     line = refused(capsys, "optimize", "--preset", "lunar-rover", "--trust-checkpoint",
                    "--out", tmp_path / "o", *FAST)
     assert "--trust-checkpoint = True: only with --resume" in line
+
+
+# ---------------------------------------------------------------- audit 1: checks for every format
+# The frame, size and ±100 m checks ran for TOML only: an ADAMS file saying inch over mm values
+# swept with exit 0 and a wrong camber range, and `import` switched the size check off.
+
+def _rover_file(tmp_path: Path, fmt: str, points: np.ndarray | None = None,
+                name: str = "f") -> Path:
+    from hardpoint.io import FORMATS, write_corner
+
+    rover = load_preset("lunar-rover")
+    corner = rover if points is None else rover.with_points(points)
+    path = tmp_path / f"{name}{FORMATS[fmt][0]}"
+    write_corner(corner, path)
+    return path
+
+
+def _edit(path: Path, old: str, new: str) -> Path:
+    text = path.read_text(encoding="utf-8")
+    assert old in text
+    path.write_text(text.replace(old, new), encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize("unit, needle", [("inch", "did you give inches"),
+                                          ("meter", "within ±100000 mm")])
+def test_audit1_adams_length_unit_over_mm_values_is_refused(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], unit: str, needle: str) -> None:
+    sub = _edit(_rover_file(tmp_path, "adams"), "LENGTH  =  'mm'", f"LENGTH  =  '{unit}'")
+    line = refused(capsys, "sweep", sub, "--out", tmp_path / "o", *FAST)
+    assert f"{sub}: points" in line and needle in line and f"LENGTH = '{unit}'" in line
+    assert "[checks]" not in line  # an ADAMS file has no [checks] table: the option instead
+    assert ("--skip-check size" in line) == (unit == "inch")  # the ±100 m bound has none
+    assert not (tmp_path / "o" / "sweep.csv").exists()
+    # import refuses it too and writes nothing (it wrote `[checks] size = false` before)
+    line = refused(capsys, "import", sub, "--to", tmp_path / "f.toml")
+    assert str(sub) in line and needle in line
+    assert not (tmp_path / "f.toml").exists()
+
+
+def test_audit1_import_writes_what_reads_back_and_no_checks_of_its_own(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    sub = _rover_file(tmp_path, "adams")
+    status, _out, err = run(capsys, "import", sub, "--preset", "lunar-rover")
+    assert status == 0, err
+    text = (tmp_path / "f.toml").read_text()
+    assert "[checks]" not in text
+    assert load(tmp_path / "f.toml").points.tolist() == load_preset("lunar-rover").points.tolist()
+    # an unusual design is imported only when asked, and what is written then reads back
+    scaled = _rover_file(tmp_path, "adams", load_preset("lunar-rover").points / 1000.0, "m")
+    assert "did you give metres" in refused(capsys, "import", scaled)
+    status, _out, err = run(capsys, "import", scaled, "--skip-check", "size")
+    assert status == 0, err
+    assert "size = false" in (tmp_path / "m.toml").read_text()
+    np.testing.assert_array_equal(load(tmp_path / "m.toml").points,
+                                  load_preset("lunar-rover").points / 1000.0)
+
+
+def test_audit1_chrono_in_mm_and_x_forward_are_refused(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    pts = load_preset("lunar-rover").points
+    in_mm = _rover_file(tmp_path, "chrono", pts * 1000.0, "mm")  # mm numbers read as metres
+    line = refused(capsys, "sweep", in_mm, "--out", tmp_path / "o", *FAST)
+    assert f"{in_mm}: points" in line and "within ±100000 mm" in line
+    forward = pts.copy()
+    forward[:, 0] *= -1.0
+    iso = _rover_file(tmp_path, "chrono", forward, "iso")
+    line = refused(capsys, "sweep", iso, "--out", tmp_path / "o", *FAST)
+    assert f"{iso}: points.lca_front" in line and "x points rearward" in line
+
+
+def test_audit1_csv_metre_header_over_mm_and_x_forward_are_refused(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    csv_m = _edit(_rover_file(tmp_path, "csv", name="m"), "name,x_mm,y_mm,z_mm",
+                  "name,x [m],y [m],z [m]")
+    line = refused(capsys, "sweep", csv_m, "--out", tmp_path / "o", *FAST)
+    assert f"{csv_m}: points" in line and "within ±100000 mm" in line and "'m'" in line
+    forward = load_preset("lunar-rover").points.copy()
+    forward[:, 0] *= -1.0
+    for fmt in ("csv", "xlsx"):
+        path = _rover_file(tmp_path, fmt, forward, "iso")
+        line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
+        assert f"{path}: points.lca_front" in line and "x points rearward" in line
+
+
+def test_audit1_library_readers_check_every_format(tmp_path: Path) -> None:
+    from hardpoint.io import corner_from_text, corner_to_text
+
+    rover = load_preset("lunar-rover")
+    for fmt in ("adams", "chrono", "csv"):
+        text = corner_to_text(rover.with_points(rover.points * 25.4), fmt)
+        with pytest.raises(InputError, match="did you give inches"):
+            corner_from_text(text, fmt, source=f"x.{fmt}")
+        again = corner_from_text(text, fmt, source=f"x.{fmt}", skip_checks=("size",))
+        np.testing.assert_array_equal(again.points, rover.points * 25.4)
+

@@ -41,6 +41,10 @@ def add_corner_format_args(parser: argparse.ArgumentParser, format_flag: str = "
     parser.add_argument("--side", choices=("left", "right"),
                         help="corner to take from a file with both sides (the right corner is "
                              "mirrored into the left one)")
+    parser.add_argument("--skip-check", dest="skip_check", action="append", default=[],
+                        choices=("frame", "size"), metavar="CHECK",
+                        help="switch off a plausibility check (frame or size) for an unusual "
+                             "design; repeatable (see docs/limits.md)")
     if vehicle:
         parser.add_argument("--vehicle", metavar="FILE", type=Path,
                             help="corner file whose wheel, vehicle and tyre data fill what FILE "
@@ -56,7 +60,8 @@ def read_corner_arg(path: str | Path, args: argparse.Namespace,
         defaults = import_corner(args.vehicle).corner
     imported = import_corner(path, format=getattr(args, "corner_format", None),
                              side=getattr(args, "side", None), defaults=defaults,
-                             units=getattr(args, "units", None))
+                             units=getattr(args, "units", None),
+                             skip_checks=tuple(getattr(args, "skip_check", None) or ()))
     for note in imported.notes:
         print(f"{path}: note: {note}", file=sys.stderr)
     args._defaulted = [n for n in imported.notes if "default" in n]  # for manifest.json

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -67,8 +68,10 @@ def output_path(args: argparse.Namespace) -> Path:
 
 def run(args: argparse.Namespace) -> int:
     from hardpoint.io import FORMAT_DESCRIPTIONS, format_of, write_corner
+    from hardpoint.io.checks import check_input_file
 
     path = Path(args.file)
+    check_input_file(path)  # a folder or a pipe is named as such, whatever its name
     fmt = format_of(path, args.corner_format)
     out = output_path(args)
     corner = read_corner_arg(path, args, defaults=_defaults(args))
@@ -78,4 +81,10 @@ def run(args: argparse.Namespace) -> int:
           f"{corner.wheel.static_toe_deg:+.3f} deg")
     write_corner(corner, out)
     print(f"wrote {out} ({FORMAT_DESCRIPTIONS[format_of(out)]})")
+    from hardpoint.io.corner_file import plausibility_problems
+
+    failed = sorted(plausibility_problems(corner.points))
+    if failed and format_of(out) != "toml":  # a corner file carries them in [checks]
+        print(f"{out}: note: an unusual design: read it with "
+              f"{' '.join(f'--skip-check {c}' for c in failed)}", file=sys.stderr)
     return 0

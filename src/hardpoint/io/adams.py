@@ -126,14 +126,19 @@ def _key(block: _Block | None, key: str) -> tuple[str, int] | None:
     return _unquote(value).strip(), line
 
 
-def _units(blocks: dict[str, _Block], source: str, notes: list[str]) -> tuple[Decimal, str]:
+def _units(blocks: dict[str, _Block], source: str, notes: list[str]
+           ) -> tuple[Decimal, str, str]:
+    """``(mm per length unit, angle unit, how lengths were read)`` of the ``[UNITS]`` block."""
     units = blocks.get("UNITS")
     if units is None:
         notes.append("no [UNITS] block: lengths read as mm and angles as deg (ADAMS defaults)")
-        return Decimal(1), "deg"
+        return Decimal(1), "deg", "lengths read as mm (the file has no [UNITS] block)"
     length = _key(units, "LENGTH")
     factor = Decimal(1)
+    reading = "lengths read as mm ([UNITS] gives no LENGTH)"
     if length is not None:
+        reading = (f"lengths read as {length[0]} ([UNITS] LENGTH = {length[0]!r}, "
+                   f"line {length[1]})")
         found = length_factor(length[0])
         if found is None:
             raise InputError(f"{source}, line {length[1]}", "[UNITS] LENGTH", length[0],
@@ -153,7 +158,7 @@ def _units(blocks: dict[str, _Block], source: str, notes: list[str]) -> tuple[De
         raise InputError(f"{source}, line {force[1]}", "[UNITS] FORCE", force[0],
                          f"force unit hardpoint cannot map (expected one of "
                          f"{', '.join(FORCE_UNITS)})")
-    return factor, angle_unit
+    return factor, angle_unit, reading
 
 
 def _table_rows(block: _Block, expected: tuple[str, ...], source: str
@@ -229,7 +234,8 @@ def _parameters(block: _Block | None, angle_unit: str, source: str, side: str | 
 
 
 def parse(text: str, source: str = "<adams>", *, side: str | None = None,
-          defaults: Corner | None = None, name: str | None = None) -> Imported:
+          defaults: Corner | None = None, name: str | None = None,
+          skip_checks: tuple[str, ...] = ()) -> Imported:
     """Read the corner of an ADAMS/Car subsystem or assembly file's text.
 
     Parameters
@@ -245,6 +251,9 @@ def parse(text: str, source: str = "<adams>", *, side: str | None = None,
         Wheel, vehicle and tyre data for what the file lacks.
     name : str or None
         Name of the corner (default: the file's stem).
+    skip_checks : tuple of str
+        Plausibility checks to switch off (see
+        :func:`hardpoint.io.corner_file.check_read_points`).
 
     Raises
     ------
@@ -267,7 +276,7 @@ def parse(text: str, source: str = "<adams>", *, side: str | None = None,
                          "'sub' or 'asy'; property files such as 'tir' or 'spr' hold no "
                          "hardpoints)")
     notes: list[str] = []
-    factor, angle_unit = _units(blocks, source, notes)
+    factor, angle_unit, reading = _units(blocks, source, notes)
     rows: list[PointRow] = []
     for block in blocks_list:
         if block.name == "HARDPOINT":
@@ -283,7 +292,10 @@ def parse(text: str, source: str = "<adams>", *, side: str | None = None,
     data = FileData()
     _parameters(blocks.get("PARAMETER"), angle_unit, source, side, data)
     stem = name if name is not None else _stem(source)
-    return build_corner(source, "adams", points, stem, data, defaults, notes)
+    return build_corner(source, "adams", points, stem, data, defaults, notes,
+                        skip_checks=skip_checks, reading=reading,
+                        frame_hint="x forward (ISO) coordinates in an ADAMS/Car file "
+                                   "(x rearward)")
 
 
 def _stem(source: str) -> str:

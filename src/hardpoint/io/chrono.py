@@ -143,8 +143,11 @@ def _line_of(text: str, key: str) -> str:
 
 
 def parse(text: str, source: str = "<chrono>", *, defaults: Corner | None = None,
-          name: str | None = None) -> Imported:
+          name: str | None = None, skip_checks: tuple[str, ...] = ()) -> Imported:
     """Read the corner of a Chrono ``DoubleWishbone`` suspension JSON text.
+
+    ``skip_checks`` names plausibility checks to switch off (see
+    :func:`hardpoint.io.corner_file.check_read_points`).
 
     Raises
     ------
@@ -207,7 +210,12 @@ def parse(text: str, source: str = "<chrono>", *, defaults: Corner | None = None
                 file_data.wheel[field_name] = math.degrees(float(value))
                 file_data.where[f"wheel.{field_name}"] = f"{source}, {_line_of(text, key)}"
     stem = name if name is not None else str(data.get("Name", "corner"))
-    return build_corner(source, "chrono", points, stem, file_data, defaults, notes)
+    return build_corner(source, "chrono", points, stem, file_data, defaults, notes,
+                        skip_checks=skip_checks,
+                        reading="lengths read as metres in the ISO frame (x forward), as "
+                                "Chrono writes them",
+                        frame_hint="x rearward (ADAMS) coordinates in a Chrono file, whose "
+                                   "frame is ISO (x forward)")
 
 
 class _Raw(str):

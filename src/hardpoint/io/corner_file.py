@@ -122,18 +122,24 @@ def _read_points(source: str, table: object) -> np.ndarray:
     return pts
 
 
-def plausibility_problems(pts: np.ndarray) -> dict[str, tuple[str, str, str]]:
+FRAME_HINT = 'x forward (ISO) coordinates in a file that says frame = "adams"'
+"""What a failed frame check of a corner file suggests."""
+
+
+def plausibility_problems(pts: np.ndarray, frame_hint: str = FRAME_HINT
+                          ) -> dict[str, tuple[str, str, str]]:
     """The plausibility checks a (11, 3) hardpoint array fails:
     ``{check: (key, value text, problem)}`` for the checks of :data:`CHECKS`.
 
     ``frame``: in the ADAMS frame (x rearward) the front pivot of each arm lies ahead of its
     rear one (``lca_front.x < lca_rear.x``, ``uca_front.x < uca_rear.x``), the wheel centre
     lies outboard of the inner pivots and the upper arm above the lower one. ``size``: the
-    points span :data:`PLAUSIBLE_SIZE_MM`.
+    points span :data:`PLAUSIBLE_SIZE_MM`. ``frame_hint`` is the likely mistake a failed
+    frame check suggests, for the message.
     """
     p = {name: pts[i] for i, name in enumerate(POINTS)}
     found: dict[str, tuple[str, str, str]] = {}
-    iso = "; x forward (ISO) coordinates in a file that says frame = \"adams\"?"
+    iso = f"; {frame_hint}?"
     for arm in ("lca", "uca"):
         front, rear = p[f"{arm}_front"][0], p[f"{arm}_rear"][0]
         if not front < rear:
@@ -159,14 +165,78 @@ def plausibility_problems(pts: np.ndarray) -> dict[str, tuple[str, str, str]]:
     return found
 
 
-def check_plausible(source: str, pts: np.ndarray, skip: tuple[str, ...] = ()) -> None:
+OVERRIDE_TOML = "add [checks] {check} = false to the file"
+"""How a TOML corner file switches a plausibility check off (in the refusal)."""
+
+OVERRIDE_READER = "read it with --skip-check {check} (Python: skip_checks=('{check}',))"
+"""How a file of another tool (ADAMS, Chrono, tables) is read with a check off."""
+
+
+def check_plausible(source: str, pts: np.ndarray, skip: tuple[str, ...] = (), *,
+                    override: str = OVERRIDE_TOML, reading: str = "",
+                    frame_hint: str = FRAME_HINT) -> None:
     """Refuse hardpoints that fail a plausibility check not in ``skip`` (see
-    :func:`plausibility_problems`); the message names the override key."""
-    for check, (key, value, problem) in plausibility_problems(pts).items():
+    :func:`plausibility_problems`); the message names the override (``override``, with
+    ``{check}``) and, if given, how the file's numbers were read (``reading``)."""
+    for check, (key, value, problem) in plausibility_problems(pts, frame_hint).items():
         if check not in skip:
+            read = f"; {reading}" if reading else ""
             raise InputError(source, key, value,
-                             f"{problem} (if the design really is so, add [checks] "
-                             f"{check} = false to the file)")
+                             f"{problem}{read} (if the design really is so, "
+                             f"{override.format(check=check)})")
+
+
+def check_skip(source: str, skip: object) -> tuple[str, ...]:
+    """Return ``skip`` as a tuple of names of :data:`CHECKS`, else refuse it."""
+    if isinstance(skip, str) or not isinstance(skip, tuple | list):
+        raise InputError(source, "skip_checks", skip,
+                         f"must be a tuple of check names ({', '.join(CHECKS)})")
+    for name in skip:
+        if name not in CHECKS:
+            raise InputError(source, "skip_checks", name,
+                             f"unknown check (expected: {', '.join(CHECKS)})")
+    return tuple(skip)
+
+
+def check_read_points(source: str, pts: np.ndarray, skip: tuple[str, ...] = (), *,
+                      override: str = OVERRIDE_TOML, reading: str = "",
+                      frame_hint: str = FRAME_HINT) -> None:
+    """The checks every reader runs on the (11, 3) hardpoints (mm) it built, whatever the
+    format: the ±:data:`~hardpoint.io.checks.MAX_COORDINATE_MM` bound, the geometry of a left
+    corner (:func:`check_points`) and the plausibility checks not in ``skip``
+    (:func:`check_plausible`).
+
+    Parameters
+    ----------
+    source : str
+        The file, for messages.
+    pts : ndarray, shape (11, 3)
+        The hardpoints in hardpoint's frame, mm.
+    skip : tuple of str
+        Plausibility checks (:data:`CHECKS`) the user switched off explicitly.
+    override : str
+        How the user switches a check off for this kind of file (``{check}`` is replaced).
+    reading : str
+        How the file's numbers were read (``"lengths read as inch ([UNITS] LENGTH =
+        'inch')"``), for the messages; empty for a TOML corner file.
+    frame_hint : str
+        The likely mistake a failed frame check suggests, for the message.
+
+    Raises
+    ------
+    InputError
+        Naming the file, the point and the value.
+    """
+    read = f"; {reading}" if reading else ""
+    for i, name in enumerate(POINTS):
+        if not np.all(np.isfinite(pts[i])):
+            raise InputError(source, f"points.{name}", pts[i].tolist(), "must be finite")
+        if np.max(np.abs(pts[i])) > MAX_COORDINATE_MM:
+            raise InputError(source, f"points.{name}", pts[i].tolist(),
+                             f"must be within ±{MAX_COORDINATE_MM:g} mm of the origin{read}")
+    check_points(source, pts)
+    check_plausible(source, pts, skip, override=override, reading=reading,
+                    frame_hint=frame_hint)
 
 
 def _read_checks(source: str, table: object) -> tuple[str, ...]:
@@ -412,8 +482,13 @@ def _check_load(source: str, wheel: Wheel, vehicle: Vehicle, tyre: Tyre) -> None
                          f"must be < wheel.unloaded_radius_mm = {wheel.unloaded_radius_mm:g}")
 
 
-def parse(data: dict[str, Any], source: str = "<corner>") -> Corner:
-    """Build a :class:`Corner` from the parsed TOML ``data``; ``source`` names it in errors."""
+def parse(data: dict[str, Any], source: str = "<corner>",
+          skip_checks: tuple[str, ...] = ()) -> Corner:
+    """Build a :class:`Corner` from the parsed TOML ``data``; ``source`` names it in errors.
+
+    ``skip_checks`` names plausibility checks switched off besides those of the file's
+    ``[checks]`` table (``--skip-check``).
+    """
     for key, value in data.items():
         if key not in TOP_KEYS:
             raise InputError(source, key, value, f"unknown key{_suggest(key, TOP_KEYS)} "
@@ -425,8 +500,8 @@ def parse(data: dict[str, Any], source: str = "<corner>") -> Corner:
     if "points" not in data:
         raise InputError(source, "points", None, "missing [points] table")
     pts = _read_points(source, data["points"])
-    check_points(source, pts)
-    check_plausible(source, pts, _read_checks(source, data.get("checks")))
+    skip = (*_read_checks(source, data.get("checks")), *check_skip(source, skip_checks))
+    check_read_points(source, pts, skip)
     wheel = _read_section(source, data, "wheel", Wheel)
     if wheel.loaded_radius_mm > wheel.unloaded_radius_mm:
         raise InputError(source, "wheel.loaded_radius_mm", wheel.loaded_radius_mm,

@@ -40,7 +40,8 @@ def _check_format(format: str, source: str) -> str:
 
 
 def import_text(text: str, format: str, *, source: str = "<upload>", side: str | None = None,
-                defaults: Corner | None = None, units: str | None = None) -> Imported:
+                defaults: Corner | None = None, units: str | None = None,
+                skip_checks: tuple[str, ...] = ()) -> Imported:
     """Read a corner from the text of a file in ``format`` (any of :data:`TEXT_FORMATS`).
 
     Parameters
@@ -57,6 +58,10 @@ def import_text(text: str, format: str, *, source: str = "<upload>", side: str |
         Wheel, vehicle and tyre data for what the file lacks (not for TOML).
     units : str or None
         Length unit of a CSV table whose header does not give one.
+    skip_checks : tuple of str
+        Plausibility checks (``"frame"``, ``"size"``) to switch off for an unusual design;
+        every format is checked like a corner file otherwise (see
+        :func:`hardpoint.io.corner_file.check_read_points`).
 
     Raises
     ------
@@ -70,48 +75,51 @@ def import_text(text: str, format: str, *, source: str = "<upload>", side: str |
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise InputError(source, "<file>", source, f"not valid TOML: {exc}") from None
-        return Imported(_corner_file.parse(data, source), "toml")
+        return Imported(_corner_file.parse(data, source, skip_checks), "toml")
     if fmt == "adams":
-        return adams.parse(text, source, side=side, defaults=defaults, name=_name_of(source))
+        return adams.parse(text, source, side=side, defaults=defaults, name=_name_of(source),
+                           skip_checks=skip_checks)
     if fmt == "chrono":
-        return chrono.parse(text, source, defaults=defaults, name=_name_of(source))
+        return chrono.parse(text, source, defaults=defaults, name=_name_of(source),
+                            skip_checks=skip_checks)
     if fmt == "csv":
         return table.parse_csv(text, source, side=side, defaults=defaults, units=units,
-                               name=_name_of(source))
+                               name=_name_of(source), skip_checks=skip_checks)
     raise InputError(source, "format", fmt, "is binary: use import_bytes")
 
 
 def import_bytes(data: bytes, format: str, *, source: str = "<upload>",
                  side: str | None = None, defaults: Corner | None = None,
-                 units: str | None = None) -> Imported:
+                 units: str | None = None, skip_checks: tuple[str, ...] = ()) -> Imported:
     """Read a corner from a file's bytes in any of :data:`FORMATS` (see :func:`import_text`)."""
     fmt = _check_format(format, source)
     if fmt == "xlsx":
         return table.parse_xlsx(data, source, side=side, defaults=defaults, units=units,
-                                name=_name_of(source))
+                                name=_name_of(source), skip_checks=skip_checks)
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError:
         if fmt not in LEGACY_TEXT_FORMATS:
             raise InputError(source, "<file>", source, "cannot read: not UTF-8 text") from None
         text = data.decode("latin-1")  # older ADAMS files and spreadsheet CSV exports
-    return import_text(text, fmt, source=source, side=side, defaults=defaults, units=units)
+    return import_text(text, fmt, source=source, side=side, defaults=defaults, units=units,
+                       skip_checks=skip_checks)
 
 
 def import_corner(path: str | os.PathLike[str], *, format: str | None = None,
                   side: str | None = None, defaults: Corner | None = None,
-                  units: str | None = None) -> Imported:
+                  units: str | None = None, skip_checks: tuple[str, ...] = ()) -> Imported:
     """Read a corner file of any of :data:`FORMATS` with the reader's notes.
 
     The format comes from ``format`` or from the extension (:data:`FORMATS`). See
     :func:`import_text` for the other parameters.
     """
+    check_input_file(path)  # a folder or a pipe is named as such, whatever its name
     fmt = format_of(path, format)
     source = str(path)
-    check_input_file(path)
     if fmt == "toml":  # hardpoint's own reader
         document = read_toml(path)
-        corner = _corner_file.parse(document, source)
+        corner = _corner_file.parse(document, source, skip_checks)
         left_out = _corner_file.defaulted(document)
         notes = (f"not in the file, hardpoint's defaults used: {', '.join(left_out)}",) \
             if left_out else ()
@@ -120,30 +128,32 @@ def import_corner(path: str | os.PathLike[str], *, format: str | None = None,
         data = Path(path).read_bytes()
     except OSError as exc:
         raise InputError(source, "<file>", source, f"cannot read: {exc.strerror}") from None
-    return import_bytes(data, fmt, source=source, side=side, defaults=defaults, units=units)
+    return import_bytes(data, fmt, source=source, side=side, defaults=defaults, units=units,
+                        skip_checks=skip_checks)
 
 
 def read_corner(path: str | os.PathLike[str], *, format: str | None = None,
                 side: str | None = None, defaults: Corner | None = None,
-                units: str | None = None) -> Corner:
+                units: str | None = None, skip_checks: tuple[str, ...] = ()) -> Corner:
     """Read a corner file of any of :data:`FORMATS` (see :func:`import_corner`)."""
-    return import_corner(path, format=format, side=side, defaults=defaults, units=units).corner
+    return import_corner(path, format=format, side=side, defaults=defaults, units=units,
+                         skip_checks=skip_checks).corner
 
 
 def corner_from_text(text: str, format: str, *, source: str = "<upload>",
                      side: str | None = None, defaults: Corner | None = None,
-                     units: str | None = None) -> Corner:
+                     units: str | None = None, skip_checks: tuple[str, ...] = ()) -> Corner:
     """Return the corner of a file's text (see :func:`import_text`)."""
     return import_text(text, format, source=source, side=side, defaults=defaults,
-                       units=units).corner
+                       units=units, skip_checks=skip_checks).corner
 
 
 def corner_from_bytes(data: bytes, format: str, *, source: str = "<upload>",
                       side: str | None = None, defaults: Corner | None = None,
-                      units: str | None = None) -> Corner:
+                      units: str | None = None, skip_checks: tuple[str, ...] = ()) -> Corner:
     """Return the corner of a file's bytes (see :func:`import_bytes`)."""
     return import_bytes(data, format, source=source, side=side, defaults=defaults,
-                        units=units).corner
+                        units=units, skip_checks=skip_checks).corner
 
 
 def corner_to_text(corner: Corner, format: str) -> str:

@@ -23,7 +23,7 @@ import numpy as np
 
 from hardpoint.corner import Corner, Tyre, Vehicle, Wheel
 from hardpoint.errors import InputError
-from hardpoint.io.corner_file import check_points
+from hardpoint.io.corner_file import FRAME_HINT, OVERRIDE_READER, check_read_points, check_skip
 from hardpoint.names import CORNER_FORMATS
 
 FORMATS: dict[str, tuple[str, ...]] = CORNER_FORMATS
@@ -104,20 +104,33 @@ def _check_value(source: str, key: str, value: float) -> None:
 
 
 def build_corner(source: str, format: str, points: np.ndarray, name: str, data: FileData,
-                 defaults: Corner | None, notes: list[str]) -> Imported:
+                 defaults: Corner | None, notes: list[str], *,
+                 skip_checks: tuple[str, ...] = (), reading: str = "",
+                 frame_hint: str = FRAME_HINT) -> Imported:
     """Assemble the imported corner: the file's points and data, the rest from ``defaults``.
+
+    Every reader of another tool's file ends here, so every format gets the checks of a
+    corner file (:func:`hardpoint.io.corner_file.check_read_points`: the ±100 m bound, the
+    geometry of a left corner, the frame and size plausibility checks). Only ``skip_checks``,
+    given by the user (``--skip-check``), switches a plausibility check off.
 
     ``defaults`` (a corner whose wheel, vehicle and tyre data fill what the file lacks) may
     be None: hardpoint's generic defaults (:class:`~hardpoint.corner.Wheel` etc.) are used.
-    A note lists every defaulted field and where it came from.
+    A note lists every defaulted field and where it came from. ``reading`` says how the
+    file's lengths were read (its unit), for the messages; ``frame_hint`` the likely mistake
+    a failed frame check suggests.
 
     Raises
     ------
     InputError
-        If the points cannot be a left corner (see
-        :func:`hardpoint.io.corner_file.check_points`) or a read value is out of range.
+        If the points fail a check (see :func:`hardpoint.io.corner_file.check_read_points`)
+        or a read value is out of range.
     """
-    check_points(source, points)
+    skip = check_skip(source, skip_checks)
+    if skip:
+        notes.append(f"plausibility check(s) {', '.join(skip)} switched off (--skip-check)")
+    check_read_points(source, points, skip, override=OVERRIDE_READER, reading=reading,
+                      frame_hint=frame_hint)
     base = defaults if defaults is not None else Corner(points=points)
     label = f"'{defaults.name}'" if defaults is not None else "hardpoint's generic defaults"
     parts: dict[str, Any] = {}

@@ -35,8 +35,12 @@ _COLUMN = re.compile(r"^\s*([xyz])\s*(?:[\[(]\s*([A-Za-z]+)\s*[\])]|[_/ ]\s*([A-
 NAME_COLUMNS = ("name", "point", "hardpoint", "hardpoint_name")
 
 
+_Header = tuple[int, dict[str, int], Decimal, list[str], str]
+"""Name column, axis columns, mm per unit, notes, how lengths are read."""
+
+
 def _header(cells: Sequence[str], where: str, source: str,
-            units: str | None) -> tuple[int, dict[str, int], Decimal, list[str]]:
+            units: str | None) -> _Header:
     names = [str(c).strip() for c in cells]
     name_col = next((i for i, c in enumerate(names) if c.lower() in NAME_COLUMNS), None)
     axes: dict[str, int] = {}
@@ -68,21 +72,24 @@ def _header(cells: Sequence[str], where: str, source: str,
     if unit is not None and units is not None and length_factor(unit) != length_factor(units):
         raise InputError(f"{source}, {where}", "header units", unit,
                          f"the header's unit contradicts --units {units}")
+    origin = f"the header's unit, {where}" if unit else "--units"
     unit = unit or units
     if unit is None:
         notes.append("no unit in the header and no --units: coordinates read as mm")
-        unit = "mm"
+        unit, origin = "mm", "no unit in the header or --units"
+    reading = f"lengths read as {unit!r} ({origin})"
     factor = length_factor(unit)
     if factor is None:
         raise InputError(f"{source}, {where}" if units is None or found else source,
                          "units", unit,
                          f"unknown length unit (expected one of {', '.join(MM_PER_UNIT)})")
-    return name_col, axes, factor, notes
+    return name_col, axes, factor, notes, reading
 
 
 def _rows(records: Iterable[tuple[str, Sequence[object]]], source: str, units: str | None,
-          side: str | None, defaults: Corner | None, name: str, fmt: str) -> Imported:
-    header: tuple[int, dict[str, int], Decimal, list[str]] | None = None
+          side: str | None, defaults: Corner | None, name: str, fmt: str,
+          skip_checks: tuple[str, ...] = ()) -> Imported:
+    header: _Header | None = None
     rows: list[PointRow] = []
     notes: list[str] = []
     for where, cells in records:
@@ -93,7 +100,7 @@ def _rows(records: Iterable[tuple[str, Sequence[object]]], source: str, units: s
             header = _header(texts, where, source, units)
             notes += header[3]
             continue
-        name_col, axes, factor, _ = header
+        name_col, axes, factor, _, _ = header
         at = f"{source}, {where}"
         width = max(name_col, *axes.values()) + 1
         if len(texts) < width:
@@ -115,13 +122,19 @@ def _rows(records: Iterable[tuple[str, Sequence[object]]], source: str, units: s
     if header is None:
         raise InputError(source, "header", None, "empty table: no header row name,x,y,z")
     points, point_notes = assemble(rows, source, side, table="table")
-    return build_corner(source, fmt, points, name, FileData(), defaults, notes + point_notes)
+    return build_corner(source, fmt, points, name, FileData(), defaults, notes + point_notes,
+                        skip_checks=skip_checks, reading=header[4],
+                        frame_hint="x forward (ISO) coordinates in a table of hardpoint's frame "
+                                   "(x rearward)")
 
 
 def parse_csv(text: str, source: str = "<csv>", *, side: str | None = None,
               defaults: Corner | None = None, units: str | None = None,
-              name: str = "corner") -> Imported:
+              name: str = "corner", skip_checks: tuple[str, ...] = ()) -> Imported:
     """Read the corner of a CSV hardpoint table (see the module notes).
+
+    ``skip_checks`` names plausibility checks to switch off (see
+    :func:`hardpoint.io.corner_file.check_read_points`).
 
     Raises
     ------
@@ -139,13 +152,14 @@ def parse_csv(text: str, source: str = "<csv>", *, side: str | None = None,
     except csv.Error as exc:
         raise InputError(f"{source}, line {reader.line_num}", "CSV", text.splitlines()[
             min(reader.line_num, len(text.splitlines())) - 1][:60], f"not CSV ({exc})") from None
-    return _rows(records, source, units, side, defaults, name, "csv")
+    return _rows(records, source, units, side, defaults, name, "csv", skip_checks)
 
 
 def parse_xlsx(data: bytes, source: str = "<xlsx>", *, side: str | None = None,
                defaults: Corner | None = None, units: str | None = None,
-               name: str = "corner") -> Imported:
-    """Read the corner of the first sheet of an XLSX workbook (see the module notes)."""
+               name: str = "corner", skip_checks: tuple[str, ...] = ()) -> Imported:
+    """Read the corner of the first sheet of an XLSX workbook (see the module notes and
+    :func:`parse_csv`)."""
     import zipfile
 
     import openpyxl
@@ -160,7 +174,7 @@ def parse_xlsx(data: bytes, source: str = "<xlsx>", *, side: str | None = None,
                    for i, row in enumerate(sheet.iter_rows(values_only=True), start=1)]
     finally:
         book.close()
-    return _rows(records, source, units, side, defaults, name, "xlsx")
+    return _rows(records, source, units, side, defaults, name, "xlsx", skip_checks)
 
 
 def dumps_csv(corner: Corner) -> str:
