@@ -979,3 +979,197 @@ def test_audit1_library_readers_check_every_format(tmp_path: Path) -> None:
         again = corner_from_text(text, fmt, source=f"x.{fmt}", skip_checks=("size",))
         np.testing.assert_array_equal(again.points, rover.points * 25.4)
 
+
+# ---------------------------------------------------------------- audit 2: tracebacks
+# Deep nesting (RecursionError), broken workbooks (ParseError, ValueError, IndexError) and a
+# tls:// scheduler (TypeError) ended in tracebacks with exit status 1.
+
+DEEP = 1000
+
+
+def _xlsx(sheet_xml: str | None, *, extra: dict[str, str] | None = None) -> bytes:
+    """A workbook zipped by hand: one sheet holding ``sheet_xml`` (None: no worksheet)."""
+    import io
+    import zipfile
+
+    ct = ('<?xml version="1.0" encoding="UTF-8"?><Types xmlns="http://schemas.openxmlformats.'
+          'org/package/2006/content-types"><Default Extension="rels" ContentType="application/'
+          'vnd.openxmlformats-package.relationships+xml"/><Default Extension="xml" ContentType='
+          '"application/xml"/><Override PartName="/xl/workbook.xml" ContentType="application/'
+          'vnd.openxmlformats-officedocument.spreadsheetml.sheet.main+xml"/>'
+          + ('<Override PartName="/xl/worksheets/sheet1.xml" ContentType="application/vnd.'
+             'openxmlformats-officedocument.spreadsheetml.worksheet+xml"/>'
+             if sheet_xml is not None else '') + '</Types>')
+    rels = ('<?xml version="1.0" encoding="UTF-8"?><Relationships xmlns="http://schemas.'
+            'openxmlformats.org/package/2006/relationships"><Relationship Id="rId1" Type="'
+            'http://schemas.openxmlformats.org/officeDocument/2006/relationships/officeDocument"'
+            ' Target="xl/workbook.xml"/></Relationships>')
+    sheets = '<sheet name="hardpoints" sheetId="1" r:id="rId1"/>' if sheet_xml is not None else ""
+    book = ('<?xml version="1.0" encoding="UTF-8"?><workbook xmlns="http://schemas.openxmlformats'
+            '.org/spreadsheetml/2006/main" xmlns:r="http://schemas.openxmlformats.org/'
+            f'officeDocument/2006/relationships"><sheets>{sheets}</sheets></workbook>')
+    book_rels = ('<?xml version="1.0" encoding="UTF-8"?><Relationships xmlns="http://schemas.'
+                 'openxmlformats.org/package/2006/relationships">'
+                 + ('<Relationship Id="rId1" Type="http://schemas.openxmlformats.org/'
+                    'officeDocument/2006/relationships/worksheet" Target="worksheets/sheet1.xml"/>'
+                    if sheet_xml is not None else '') + '</Relationships>')
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("[Content_Types].xml", ct)
+        z.writestr("_rels/.rels", rels)
+        z.writestr("xl/workbook.xml", book)
+        z.writestr("xl/_rels/workbook.xml.rels", book_rels)
+        if sheet_xml is not None:
+            z.writestr("xl/worksheets/sheet1.xml", sheet_xml)
+        for name, text in (extra or {}).items():
+            z.writestr(name, text)
+    return buffer.getvalue()
+
+
+SHEET_HEAD = ('<?xml version="1.0" encoding="UTF-8"?><worksheet xmlns="http://schemas.'
+              'openxmlformats.org/spreadsheetml/2006/main"><sheetData>')
+SHEET_TAIL = "</sheetData></worksheet>"
+
+
+def _sheet_rows(x_of_first: str = "1697.45") -> str:
+    """The rover's table as inline-string and numeric cells."""
+    rover = load_preset("lunar-rover")
+    from hardpoint.names import POINTS
+
+    def row(i: int, cells: list[str]) -> str:
+        return f'<row r="{i}">' + "".join(cells) + "</row>"
+
+    def text(v: str) -> str:
+        return f'<c t="inlineStr"><is><t>{v}</t></is></c>'
+
+    rows = [row(1, [text(h) for h in ("name", "x_mm", "y_mm", "z_mm")])]
+    for i, (name, xyz) in enumerate(zip(POINTS, rover.points, strict=True), start=2):
+        values = [repr(float(c)) for c in xyz]
+        if i == 2:
+            values[0] = x_of_first
+        rows.append(row(i, [text(name), *(f"<c><v>{v}</v></c>" for v in values)]))
+    return "".join(rows)
+
+
+def test_audit2_hand_made_workbook_reads(tmp_path: Path) -> None:
+    from hardpoint.io import read_corner
+
+    path = tmp_path / "ok.xlsx"
+    path.write_bytes(_xlsx(SHEET_HEAD + _sheet_rows() + SHEET_TAIL))
+    np.testing.assert_array_equal(read_corner(path).points, load_preset("lunar-rover").points)
+
+
+@pytest.mark.parametrize("case, needle", [
+    ("truncated", "not an XLSX workbook"),
+    ("nan", "not a finite number"),
+    ("no sheet", "no worksheet"),
+    ("entity", "XML entities"),
+])
+def test_audit2_broken_workbooks_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                              case: str, needle: str) -> None:
+    full = SHEET_HEAD + _sheet_rows() + SHEET_TAIL
+    data = {"truncated": lambda: _xlsx(full[:len(full) // 2]),
+            "nan": lambda: _xlsx(SHEET_HEAD + _sheet_rows("NaN") + SHEET_TAIL),
+            "no sheet": lambda: _xlsx(None),
+            "entity": lambda: _xlsx(full.replace(
+                "<worksheet", '<!DOCTYPE w [<!ENTITY a "1697.45">]><worksheet').replace(
+                "<v>1697.45</v>", "<v>&a;</v>"))}[case]()
+    path = tmp_path / "bad.xlsx"
+    path.write_bytes(data)
+    line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
+    assert str(path) in line and needle in line and len(line) < 400
+
+
+@pytest.mark.parametrize("kind", ["corner", "study", "chrono"])
+def test_audit2_deep_nesting_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                         kind: str) -> None:
+    if kind == "chrono":
+        path = tmp_path / "deep.json"
+        path.write_text('{"Template": "DoubleWishbone", "x": ' + "[" * DEEP + "]" * DEEP + "}")
+        argv: list[object] = ["sweep", path, "--out", tmp_path / "o", *FAST]
+    else:
+        path = tmp_path / "deep.toml"
+        path.write_text(corner_text() + "\n[extra]\nx = " + "[" * DEEP + "]" * DEEP + "\n")
+        argv = (["sweep", path, "--out", tmp_path / "o", *FAST] if kind == "corner" else
+                ["study", path, "--out", tmp_path / "o"])
+    line = refused(capsys, *argv)
+    assert str(path) in line and "nested too deeply" in line
+
+
+def test_audit2_tls_scheduler_is_one_line(tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("distributed")
+    line = refused(capsys, "sensitivity", "--preset", "lunar-rover", "--scheduler",
+                   "tls://127.0.0.1:1", "--out", tmp_path / "o")
+    assert "--scheduler = 'tls://127.0.0.1:1'" in line and "TLS" in line
+
+
+def test_audit2_main_turns_a_stray_recursion_error_into_one_line(
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    from hardpoint.cli import safety
+
+    def deep(args: object, words: object) -> int:
+        raise RecursionError("maximum recursion depth exceeded")
+
+    monkeypatch.setattr(safety, "run_command", deep)
+    line = refused(capsys, "presets")
+    assert "nested too deeply" in line
+
+
+# ---------------------------------------------------------------- audit 3: decompression bomb
+
+def _bomb(rows: int, *, declared_size: bool = True) -> bytes:
+    """A workbook whose sheet holds the rover's table and then ``rows`` rows of text cells."""
+    import io
+    import zipfile
+
+    base = _xlsx(SHEET_HEAD + _sheet_rows() + "@@" + SHEET_TAIL)
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(io.BytesIO(base)) as src, \
+            zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as out:
+        for item in src.infolist():
+            text = src.read(item.filename).decode()
+            if item.filename != "xl/worksheets/sheet1.xml":
+                out.writestr(item.filename, text)
+                continue
+            head, tail = text.split("@@")
+            with out.open(item.filename, "w") as member:
+                member.write(head.encode())
+                row = b'<row><c t="inlineStr"><is><t>pad</t></is></c></row>'
+                chunk = row * 10_000
+                for _ in range(rows // 10_000):
+                    member.write(chunk)
+                member.write(tail.encode())
+    return buffer.getvalue()
+
+
+def test_audit3_decompression_bomb_is_refused_fast(tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "bomb.xlsx"
+    path.write_bytes(_bomb(3_000_000))
+    assert path.stat().st_size < 2_000_000  # a small file that unpacks to 150 MB
+    from hardpoint.io import read_corner
+
+    t0 = time.perf_counter()
+    with pytest.raises(InputError, match=r"unpacks to .* MB; a hardpoint table is at most"):
+        read_corner(path)
+    assert time.perf_counter() - t0 < 0.5
+    line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
+    assert str(path) in line and "xl/worksheets/sheet1.xml" in line
+
+
+def test_audit3_too_many_rows_are_refused_fast(tmp_path: Path) -> None:
+    from hardpoint.io import read_corner
+    from hardpoint.io.table import MAX_TABLE_ROWS
+
+    path = tmp_path / "rows.xlsx"
+    path.write_bytes(_bomb(2 * MAX_TABLE_ROWS))  # under the size cap, over the row cap
+    t0 = time.perf_counter()
+    with pytest.raises(InputError, match=f"more than {MAX_TABLE_ROWS:,} rows"):
+        read_corner(path)
+    assert time.perf_counter() - t0 < 1.0
+    csv_path = tmp_path / "rows.csv"
+    csv_path.write_text("name,x,y,z\n" + "pad,1,2,3\n" * (2 * MAX_TABLE_ROWS))
+    with pytest.raises(InputError, match=f"more than {MAX_TABLE_ROWS:,} rows"):
+        read_corner(csv_path)
+

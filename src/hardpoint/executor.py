@@ -158,6 +158,11 @@ class DaskExecutor:
 
         try:
             client = Client(address, timeout=timeout_s)
+        except (TypeError, ValueError) as exc:  # tls:// without certificates, a bad address
+            tls = " (a tls:// scheduler needs TLS certificates, which hardpoint does not take: " \
+                "use a tcp:// scheduler on a trusted network)" if "TLS" in str(exc) else ""
+            raise InputError("command line", "--scheduler", address,
+                             f"cannot connect: {' '.join(str(exc).split())}{tls}") from None
         except (OSError, TimeoutError) as exc:
             raise ExecutorError(
                 f"cannot reach the Dask scheduler at {address} within {timeout_s:g} s "

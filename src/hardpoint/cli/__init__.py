@@ -96,6 +96,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         from hardpoint.cli import safety
 
         return safety.interrupted(args, words, exc)
+    except RecursionError:  # a reader that missed a deeply nested input file
+        print(f"{_name(args)}: error: an input file is nested too deeply (arrays or tables "
+              "hundreds of levels deep): not a file of hardpoint", file=sys.stderr)
+        return 2
     except MemoryError:
         print(f"{_name(args)}: error: out of memory; reduce the travel points, the "
               "population or the distance (see docs/limits.md)", file=sys.stderr)

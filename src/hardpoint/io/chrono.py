@@ -54,6 +54,7 @@ import numpy as np
 from hardpoint import __version__
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError
+from hardpoint.io.files import TOO_DEEP
 from hardpoint.io.formats import FileData, Imported, build_corner
 from hardpoint.io.units import mm_text, to_mm, usable
 from hardpoint.names import POINT_INDEX
@@ -160,6 +161,8 @@ def parse(text: str, source: str = "<chrono>", *, defaults: Corner | None = None
     except json.JSONDecodeError as exc:
         raise InputError(f"{source}, line {exc.lineno}", "JSON", exc.doc[exc.pos:exc.pos + 30],
                          f"not valid JSON ({exc.msg})") from None
+    except RecursionError:
+        raise InputError(source, "<file>", source, TOO_DEEP) from None
     if not isinstance(data, dict):
         raise InputError(source, "JSON", type(data).__name__,
                          "not a Chrono suspension file (expected a JSON object)")

@@ -5,7 +5,6 @@ implementation behind its public API)."""
 from __future__ import annotations
 
 import os
-import tomllib
 from pathlib import Path
 
 from hardpoint.corner import Corner
@@ -13,7 +12,7 @@ from hardpoint.errors import InputError
 from hardpoint.io import adams, chrono, table
 from hardpoint.io import corner_file as _corner_file
 from hardpoint.io.checks import check_input_file
-from hardpoint.io.files import read_toml, write_bytes, write_text
+from hardpoint.io.files import loads_toml, read_toml, write_bytes, write_text
 from hardpoint.io.formats import FORMAT_DESCRIPTIONS, FORMATS, TEXT_FORMATS, Imported, format_of
 
 __all__ = [
@@ -71,10 +70,7 @@ def import_text(text: str, format: str, *, source: str = "<upload>", side: str |
     fmt = _check_format(format, source)
     text = text.removeprefix("\ufeff")  # a byte-order mark, as spreadsheets write
     if fmt == "toml":
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise InputError(source, "<file>", source, f"not valid TOML: {exc}") from None
+        data = loads_toml(text, source)
         return Imported(_corner_file.parse(data, source, skip_checks), "toml")
     if fmt == "adams":
         return adams.parse(text, source, side=side, defaults=defaults, name=_name_of(source),

@@ -74,12 +74,24 @@ def read_text(path: str | os.PathLike[str]) -> str:
         raise InputError(str(path), "<file>", str(path), f"cannot read: {reason}") from None
 
 
+TOO_DEEP = ("nested too deeply (arrays or tables hundreds of levels deep): not a file of "
+            "hardpoint")
+"""The refusal of a document whose nesting exhausts the parser's recursion."""
+
+
+def loads_toml(text: str, source: str) -> dict[str, Any]:
+    """Parse TOML text; invalid or absurdly nested TOML is an InputError naming ``source``."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(source, "<file>", source, f"not valid TOML: {exc}") from None
+    except RecursionError:
+        raise InputError(source, "<file>", source, TOO_DEEP) from None
+
+
 def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
     """Read a TOML file; unreadable or invalid TOML is an InputError naming the file."""
-    try:
-        return tomllib.loads(read_text(path))
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(str(path), "<file>", str(path), f"not valid TOML: {exc}") from None
+    return loads_toml(read_text(path), str(path))
 
 
 def parse_json_document(text: str, source: str, kind: str,
@@ -96,6 +108,8 @@ def parse_json_document(text: str, source: str, kind: str,
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise InputError(source, "JSON", text[:40], f"not valid JSON ({exc.msg})") from None
+    except RecursionError:
+        raise InputError(source, "<file>", source, TOO_DEEP) from None
     if not isinstance(data, dict) or data.get("kind") != kind:
         raise InputError(source, "kind", data.get("kind") if isinstance(data, dict) else data,
                          f"must be {kind!r}")

@@ -147,31 +147,126 @@ def parse_csv(text: str, source: str = "<csv>", *, side: str | None = None,
     except csv.Error:
         dialect = csv.excel
     reader = csv.reader(io.StringIO(text), dialect)
+    records: list[tuple[str, Sequence[object]]] = []
     try:
-        records = [(f"line {reader.line_num}", row) for row in reader]
+        for row in reader:
+            if len(records) >= MAX_TABLE_ROWS:
+                raise _too_many_rows(source)
+            records.append((f"line {reader.line_num}", row))
     except csv.Error as exc:
         raise InputError(f"{source}, line {reader.line_num}", "CSV", text.splitlines()[
             min(reader.line_num, len(text.splitlines())) - 1][:60], f"not CSV ({exc})") from None
     return _rows(records, source, units, side, defaults, name, "csv", skip_checks)
 
 
+MAX_TABLE_ROWS = 10_000
+"""Most rows read from a table (CSV or sheet, empty rows included): a corner needs tens."""
+
+MAX_XLSX_PART_BYTES = 16 * 1024 * 1024
+"""Largest unpacked size of one part (member) of an XLSX workbook: 16 MB, a hundred times
+a sheet of :data:`MAX_TABLE_ROWS` rows; a larger part is a decompression bomb."""
+
+MAX_XLSX_BYTES = 64 * 1024 * 1024
+"""Largest unpacked size of all the parts of an XLSX workbook together."""
+
+_ENTITY_MARKS = tuple(mark.encode(codec) for mark in ("<!DOCTYPE", "<!ENTITY")
+                      for codec in ("ascii", "utf-16-le", "utf-16-be"))
+
+
+def _too_many_rows(source: str) -> InputError:
+    return InputError(source, "rows", f"more than {MAX_TABLE_ROWS:,} rows",
+                      "a corner table has tens of rows; the table is refused (see "
+                      "docs/limits.md)")
+
+
+def _check_xlsx_parts(data: bytes, source: str) -> None:
+    """Refuse a workbook whose parts unpack to more than :data:`MAX_XLSX_PART_BYTES` each
+    (or :data:`MAX_XLSX_BYTES` together), before anything is unpacked, or whose XML declares
+    a document type or entities (which a workbook never needs, and which expand)."""
+    import zipfile
+    import zlib
+
+    try:
+        with zipfile.ZipFile(io.BytesIO(data)) as archive:
+            members = archive.infolist()
+            total = 0
+            for member in members:
+                total += member.file_size
+                if member.file_size > MAX_XLSX_PART_BYTES or total > MAX_XLSX_BYTES:
+                    most = (MAX_XLSX_PART_BYTES if member.file_size > MAX_XLSX_PART_BYTES
+                            else MAX_XLSX_BYTES) // (1024 * 1024)
+                    raise InputError(source, "xlsx part", member.filename,
+                                     f"unpacks to {member.file_size / 1e6:.1f} MB; a hardpoint "
+                                     f"table is at most {most} MB unpacked (a decompression "
+                                     "bomb?)")
+            for member in members:
+                if not member.filename.lower().endswith((".xml", ".rels")):
+                    continue
+                with archive.open(member) as part:
+                    head = part.read(MAX_XLSX_PART_BYTES)
+                if any(mark in head for mark in _ENTITY_MARKS):
+                    raise InputError(source, "xlsx part", member.filename,
+                                     "declares a document type or XML entities (<!DOCTYPE, "
+                                     "<!ENTITY); a workbook never needs them: refused")
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, zlib.error, OSError, EOFError,
+            NotImplementedError) as exc:
+        raise InputError(source, "<file>", source, f"not an XLSX workbook ({exc})") from None
+
+
 def parse_xlsx(data: bytes, source: str = "<xlsx>", *, side: str | None = None,
                defaults: Corner | None = None, units: str | None = None,
                name: str = "corner", skip_checks: tuple[str, ...] = ()) -> Imported:
     """Read the corner of the first sheet of an XLSX workbook (see the module notes and
-    :func:`parse_csv`)."""
+    :func:`parse_csv`).
+
+    The workbook's parts are checked before openpyxl reads them (unpacked sizes, no XML
+    entities), at most :data:`MAX_TABLE_ROWS` rows are read, and whatever openpyxl cannot
+    read, while opening the workbook or its rows, is an :class:`InputError`.
+    """
     import zipfile
+    import zlib
+    from xml.etree.ElementTree import ParseError
 
     import openpyxl
 
+    _check_xlsx_parts(data, source)
+    unreadable = (zipfile.BadZipFile, KeyError, OSError, ValueError, ParseError, IndexError,
+                  TypeError, AttributeError, EOFError, zlib.error)
     try:
         book = openpyxl.load_workbook(io.BytesIO(data), read_only=True, data_only=True)
-    except (zipfile.BadZipFile, KeyError, OSError, ValueError) as exc:
-        raise InputError(source, "<file>", source, f"not an XLSX workbook ({exc})") from None
+    except unreadable as exc:
+        raise InputError(source, "<file>", source,
+                         f"not an XLSX workbook ({type(exc).__name__}: {exc})") from None
+    records: list[tuple[str, list[object]]] = []
     try:
+        if not book.worksheets:
+            raise InputError(source, "<file>", source,
+                             "the workbook has no worksheet (the table must be in the first "
+                             "sheet)")
         sheet = book.worksheets[0]
-        records = [(f"sheet {sheet.title!r} row {i}", list(row))
-                   for i, row in enumerate(sheet.iter_rows(values_only=True), start=1)]
+        title = str(sheet.title)
+        if hasattr(sheet, "reset_dimensions"):  # rows as stored, not padded to a claimed size
+            sheet.reset_dimensions()
+        rows = sheet.iter_rows(values_only=True)
+        while True:
+            where = f"sheet {title!r} row {len(records) + 1}"
+            try:
+                row = next(rows, None)
+            except ParseError as exc:
+                raise InputError(f"{source}, {where}", "sheet XML", title,
+                                 f"not an XLSX workbook (broken sheet XML: {exc})") from None
+            except ValueError as exc:  # openpyxl casts <v> text to a number
+                raise InputError(f"{source}, {where}", "cell", str(exc)[-40:],
+                                 "a numeric cell is not a finite number") from None
+            except unreadable as exc:
+                raise InputError(f"{source}, {where}", "sheet", title,
+                                 f"not an XLSX workbook ({type(exc).__name__}: {exc})"
+                                 ) from None
+            if row is None:
+                break
+            if len(records) >= MAX_TABLE_ROWS:
+                raise _too_many_rows(source)
+            records.append((where, list(row)))
     finally:
         book.close()
     return _rows(records, source, units, side, defaults, name, "xlsx", skip_checks)
