@@ -1173,3 +1173,85 @@ def test_audit3_too_many_rows_are_refused_fast(tmp_path: Path) -> None:
     with pytest.raises(InputError, match=f"more than {MAX_TABLE_ROWS:,} rows"):
         read_corner(csv_path)
 
+
+# ---------------------------------------------------------------- audit 4: duplicates, odd numbers
+
+@pytest.mark.parametrize("old, new, key", [
+    ('"Tierod": {', '"Tierod": {"Location Chassis": [0, 0, 0]},\n  "Tierod": {', "Tierod"),
+    ('"Location Upright": [', '"Location Upright": [0, 0, 0], "Location Upright": [',
+     "Location Upright"),
+])
+def test_audit4_chrono_duplicates_are_refused(tmp_path: Path, old: str, new: str,
+                                              key: str) -> None:
+    from hardpoint.io import read_corner
+
+    path = _edit(_rover_file(tmp_path, "chrono"), old, new)
+    with pytest.raises(InputError, match=f"{key}.*given twice"):
+        read_corner(path)
+
+
+def test_audit4_second_units_block_is_refused(tmp_path: Path) -> None:
+    from hardpoint.io import read_corner
+
+    path = _edit(_rover_file(tmp_path, "adams"), "[HARDPOINT]",
+                 "[UNITS]\n LENGTH  =  'inch'\n[HARDPOINT]")
+    with pytest.raises(InputError, match=r"line \d+: \[UNITS\].*given twice.*also at line"):
+        read_corner(path)
+
+
+@pytest.mark.parametrize("fmt", ["adams", "csv", "chrono"])
+@pytest.mark.parametrize("number", ["1_697.45", "\uff11\uff16\uff19\uff17.45"])
+def test_audit4_odd_numbers_are_refused(tmp_path: Path, fmt: str, number: str) -> None:
+    from hardpoint.io import read_corner
+
+    path = _rover_file(tmp_path, fmt)
+    written = "-1.69745" if fmt == "chrono" else "1697.45"
+    text = path.read_text(encoding="utf-8")
+    assert written in text
+    path.write_text(text.replace(written, ("-" if fmt == "chrono" else "") + number, 1),
+                    encoding="utf-8")
+    with pytest.raises(InputError) as info:
+        read_corner(path)
+    assert str(path) in str(info.value) and "\n" not in str(info.value)
+
+
+def test_audit4_chrono_comments_are_accepted(tmp_path: Path) -> None:
+    from hardpoint.io import read_corner
+
+    path = _rover_file(tmp_path, "chrono")
+    clean = read_corner(path)
+    text = path.read_text(encoding="utf-8")
+    text = "// a Chrono suspension\n/* written by hand,\n   two lines */\n" + text.replace(
+        '"Tierod": {', '"Tierod": { // the steering link\n').replace(
+        '"Type": "Suspension"', '"Type": /* kind */ "Suspension"').replace(
+        '"Comment": "', '"Comment": "see http://example.org/a // b /* c */ ')
+    path.write_text(text, encoding="utf-8")
+    again = read_corner(path)
+    np.testing.assert_array_equal(again.points, clean.points)
+    # a line error still points at the right line
+    path.write_text(text.replace('"Template"', "Template"), encoding="utf-8")
+    with pytest.raises(InputError, match=r", line 7: JSON"):
+        read_corner(path)
+
+
+@pytest.mark.parametrize("fmt", ["toml", "adams", "chrono", "csv"])
+def test_audit4_utf16_file_is_named(tmp_path: Path, fmt: str,
+                                    capsys: pytest.CaptureFixture[str]) -> None:
+    path = _rover_file(tmp_path, fmt)
+    text = path.read_text(encoding="utf-8")
+    for codec in ("utf-16", "utf-16-le", "utf-16-be"):  # with and without a byte-order mark
+        path.write_bytes(text.encode(codec))
+        line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
+        assert str(path) in line and "UTF-16" in line
+
+
+@pytest.mark.parametrize("command", ["sweep", "import"])
+def test_audit4_folder_or_fifo_without_extension_is_one_line(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], command: str) -> None:
+    folder = tmp_path / "corner"
+    folder.mkdir()
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    out = ["--out", tmp_path / "o", *FAST] if command == "sweep" else []
+    assert "is a folder, not a file" in refused(capsys, command, folder, *out)
+    assert "not a regular file" in refused(capsys, command, fifo, *out)

@@ -55,6 +55,9 @@ SYMMETRIES = ("left/right", "left", "right", "single")
 CAMBER_NAMES = ("camber_angle", "static_camber", "static_camber_angle", "camber")
 TOE_NAMES = ("toe_angle", "static_toe", "static_toe_angle", "toe")
 
+SINGLE_BLOCKS = ("MDI_HEADER", "UNITS", "PARAMETER")
+"""Blocks read once: a second one (or a key given twice in one) is refused, not skipped."""
+
 _TOKEN = re.compile(r"'[^']*'|\"[^\"]*\"|[^\s'\"]+")
 _BLOCK = re.compile(r"^\[\s*([A-Za-z0-9_]+)\s*\]\s*$")
 
@@ -107,7 +110,12 @@ def _blocks(text: str, source: str) -> list[_Block]:
             continue
         if "=" in line and not line.startswith(("'", '"')) and not current.columns:
             key, _, value = line.partition("=")
-            current.keys[key.strip().upper()] = (value.strip(), number)
+            name = key.strip().upper()
+            if name in current.keys and current.name in SINGLE_BLOCKS:
+                raise InputError(f"{source}, line {number}", f"[{current.name}] {name}",
+                                 value.strip(), f"given twice: also at line "
+                                 f"{current.keys[name][1]}")
+            current.keys[name] = (value.strip(), number)
             continue
         if in_subblock:
             continue
@@ -263,7 +271,11 @@ def parse(text: str, source: str = "<adams>", *, side: str | None = None,
     blocks_list = _blocks(text, source)
     blocks: dict[str, _Block] = {}
     for block in blocks_list:
-        blocks.setdefault(block.name, block)
+        earlier = blocks.setdefault(block.name, block)
+        if earlier is not block and block.name in SINGLE_BLOCKS:
+            raise InputError(f"{source}, line {block.line}", f"[{block.name}]", None,
+                             f"the block is given twice: also at line {earlier.line} "
+                             "(which one holds the file's data?)")
     header = blocks.get("MDI_HEADER")
     if header is None:
         raise InputError(source, "[MDI_HEADER]", None,

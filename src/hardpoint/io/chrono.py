@@ -143,6 +143,57 @@ def _line_of(text: str, key: str) -> str:
     return f"line {text.count(chr(10), 0, at) + 1}" if at >= 0 else "line ?"
 
 
+class _Duplicate(Exception):
+    """A member given twice in one JSON object."""
+
+    def __init__(self, key: str) -> None:
+        super().__init__(key)
+        self.key = key
+
+
+def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise _Duplicate(key)
+        out[key] = value
+    return out
+
+
+def strip_comments(text: str) -> str:
+    """Return JSON text without its ``//`` line and ``/* */`` block comments (which Chrono's
+    own parser accepts), outside strings; each comment becomes spaces and its newlines stay,
+    so line numbers are unchanged. An unclosed block comment is left for the JSON parser to
+    refuse."""
+    out: list[str] = []
+    i, n = 0, len(text)
+    start = 0
+    while i < n:
+        c = text[i]
+        if c == '"':  # skip the string, with its escapes
+            i += 1
+            while i < n and text[i] != '"':
+                i += 2 if text[i] == "\\" else 1
+            i += 1
+            continue
+        if c == "/" and text.startswith("//", i):
+            end = text.find("\n", i)
+            end = n if end < 0 else end
+        elif c == "/" and text.startswith("/*", i):
+            end = text.find("*/", i + 2)
+            if end < 0:
+                break
+            end += 2
+        else:
+            i += 1
+            continue
+        out.append(text[start:i])
+        out.append("".join(ch if ch == "\n" else " " for ch in text[i:end]))
+        i = start = end
+    out.append(text[start:])
+    return "".join(out)
+
+
 def parse(text: str, source: str = "<chrono>", *, defaults: Corner | None = None,
           name: str | None = None, skip_checks: tuple[str, ...] = ()) -> Imported:
     """Read the corner of a Chrono ``DoubleWishbone`` suspension JSON text.
@@ -153,11 +204,18 @@ def parse(text: str, source: str = "<chrono>", *, defaults: Corner | None = None
     Raises
     ------
     InputError
-        For text that is not JSON, JSON of another kind or template, a missing or malformed
-        point, or a corner that cannot be a left corner.
+        For text that is not JSON, JSON of another kind or template, a group or member given
+        twice, a missing or malformed point, or a corner that fails the checks of a corner
+        file. ``//`` and ``/* */`` comments are accepted (:func:`strip_comments`).
     """
+    text = strip_comments(text)
     try:
-        data = json.loads(text, parse_float=Decimal, parse_int=Decimal)
+        data = json.loads(text, parse_float=Decimal, parse_int=Decimal,
+                          object_pairs_hook=_no_duplicates)
+    except _Duplicate as exc:
+        raise InputError(source, exc.key, None,
+                         "given twice in one JSON object (a group or a member): which one is "
+                         "meant?") from None
     except json.JSONDecodeError as exc:
         raise InputError(f"{source}, line {exc.lineno}", "JSON", exc.doc[exc.pos:exc.pos + 30],
                          f"not valid JSON ({exc.msg})") from None

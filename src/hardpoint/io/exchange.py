@@ -12,7 +12,14 @@ from hardpoint.errors import InputError
 from hardpoint.io import adams, chrono, table
 from hardpoint.io import corner_file as _corner_file
 from hardpoint.io.checks import check_input_file
-from hardpoint.io.files import loads_toml, read_toml, write_bytes, write_text
+from hardpoint.io.files import (
+    loads_toml,
+    not_utf8,
+    read_toml,
+    utf16_name,
+    write_bytes,
+    write_text,
+)
 from hardpoint.io.formats import FORMAT_DESCRIPTIONS, FORMATS, TEXT_FORMATS, Imported, format_of
 
 __all__ = [
@@ -92,11 +99,13 @@ def import_bytes(data: bytes, format: str, *, source: str = "<upload>",
     if fmt == "xlsx":
         return table.parse_xlsx(data, source, side=side, defaults=defaults, units=units,
                                 name=_name_of(source), skip_checks=skip_checks)
+    if utf16_name(data) is not None:  # UTF-16 without a byte-order mark decodes as UTF-8
+        raise not_utf8(source, data)
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError:
         if fmt not in LEGACY_TEXT_FORMATS:
-            raise InputError(source, "<file>", source, "cannot read: not UTF-8 text") from None
+            raise not_utf8(source, data) from None
         text = data.decode("latin-1")  # older ADAMS files and spreadsheet CSV exports
     return import_text(text, fmt, source=source, side=side, defaults=defaults, units=units,
                        skip_checks=skip_checks)

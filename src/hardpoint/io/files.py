@@ -64,14 +64,42 @@ def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     return Path(path)
 
 
+def utf16_name(data: bytes) -> str | None:
+    """``"UTF-16 LE"`` or ``"UTF-16 BE"`` if ``data`` looks like UTF-16 text (a byte-order
+    mark, or a zero byte beside each of the first ASCII characters), else None."""
+    if data.startswith(b"\xff\xfe"):
+        return "UTF-16 LE"
+    if data.startswith(b"\xfe\xff"):
+        return "UTF-16 BE"
+    head = data[:64]
+    if len(head) >= 8 and head[1::2].count(0) == len(head[1::2]) and 0 not in head[0::2]:
+        return "UTF-16 LE"
+    if len(head) >= 8 and head[0::2].count(0) == len(head[0::2]) and 0 not in head[1::2]:
+        return "UTF-16 BE"
+    return None
+
+
+def not_utf8(source: str, data: bytes) -> InputError:
+    """The refusal of a file that is not UTF-8 text, naming UTF-16 when it is that."""
+    utf16 = utf16_name(data)
+    reason = (f"the file is {utf16} text; save it as UTF-8" if utf16 else "not UTF-8 text")
+    return InputError(source, "<file>", source, f"cannot read: {reason}")
+
+
 def read_text(path: str | os.PathLike[str]) -> str:
     """Read a UTF-8 text file; a missing or unreadable file is an InputError naming it."""
     try:
+        data = Path(path).read_bytes()
+    except OSError as exc:
+        raise InputError(str(path), "<file>", str(path),
+                         f"cannot read: {exc.strerror}") from None
+    if utf16_name(data) is not None:  # UTF-16 without a byte-order mark decodes as UTF-8
+        raise not_utf8(str(path), data)
+    try:
         # utf-8-sig: a byte-order mark (as some editors write) is not part of the text
-        return Path(path).read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) else "not UTF-8 text"
-        raise InputError(str(path), "<file>", str(path), f"cannot read: {reason}") from None
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise not_utf8(str(path), data) from None
 
 
 TOO_DEEP = ("nested too deeply (arrays or tables hundreds of levels deep): not a file of "

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import decimal
 import math
+import re
 from decimal import Decimal
 from typing import TypeGuard
 
@@ -25,9 +26,17 @@ def length_factor(unit: str) -> Decimal | None:
     return MM_PER_UNIT.get(unit.strip().lower())
 
 
+_PLAIN_DECIMAL = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+"""A number as files write it: ASCII digits, no ``_`` separators (which :class:`Decimal`
+would accept, as it accepts full-width and other Unicode digits)."""
+
+
 def decimal_of(text: str) -> Decimal | None:
     """Return the finite decimal number written as ``text``, or None if it is not one (or
-    so large that it would overflow a double once in mm)."""
+    so large that it would overflow a double once in mm). Only plain ASCII decimals are
+    numbers: ``1_697.45`` and full-width digits are not."""
+    if _PLAIN_DECIMAL.fullmatch(text.strip()) is None:
+        return None
     try:
         value = Decimal(text.strip())
     except (decimal.InvalidOperation, ValueError):
