@@ -1227,3 +1227,375 @@ def test_sigterm_stops_the_server_even_where_ctrl_c_is_ignored(tmp_path: Path) -
     assert "Traceback" not in log.read_text()
     with socket.socket() as probe:
         assert probe.connect_ex(("127.0.0.1", port)) != 0  # no longer listens
+
+
+# ---------------------------------------------------------------- audit 1: checks for every format
+# The frame, size and ±100 m checks ran for TOML only: an ADAMS file saying inch over mm values
+# swept with exit 0 and a wrong camber range, and `import` switched the size check off.
+
+def _rover_file(tmp_path: Path, fmt: str, points: np.ndarray | None = None,
+                name: str = "f") -> Path:
+    from hardpoint.io import FORMATS, write_corner
+
+    rover = load_preset("lunar-rover")
+    corner = rover if points is None else rover.with_points(points)
+    path = tmp_path / f"{name}{FORMATS[fmt][0]}"
+    write_corner(corner, path)
+    return path
+
+
+def _edit(path: Path, old: str, new: str) -> Path:
+    text = path.read_text(encoding="utf-8")
+    assert old in text
+    path.write_text(text.replace(old, new), encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize("unit, needle", [("inch", "did you give inches"),
+                                          ("meter", "within ±100000 mm")])
+def test_audit1_adams_length_unit_over_mm_values_is_refused(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], unit: str, needle: str) -> None:
+    sub = _edit(_rover_file(tmp_path, "adams"), "LENGTH  =  'mm'", f"LENGTH  =  '{unit}'")
+    line = refused(capsys, "sweep", sub, "--out", tmp_path / "o", *FAST)
+    assert f"{sub}: points" in line and needle in line and f"LENGTH = '{unit}'" in line
+    assert "[checks]" not in line  # an ADAMS file has no [checks] table: the option instead
+    assert ("--skip-check size" in line) == (unit == "inch")  # the ±100 m bound has none
+    assert not (tmp_path / "o" / "sweep.csv").exists()
+    # import refuses it too and writes nothing (it wrote `[checks] size = false` before)
+    line = refused(capsys, "import", sub, "--to", tmp_path / "f.toml")
+    assert str(sub) in line and needle in line
+    assert not (tmp_path / "f.toml").exists()
+
+
+def test_audit1_import_writes_what_reads_back_and_no_checks_of_its_own(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    sub = _rover_file(tmp_path, "adams")
+    status, _out, err = run(capsys, "import", sub, "--preset", "lunar-rover")
+    assert status == 0, err
+    text = (tmp_path / "f.toml").read_text()
+    assert "[checks]" not in text
+    assert load(tmp_path / "f.toml").points.tolist() == load_preset("lunar-rover").points.tolist()
+    # an unusual design is imported only when asked, and what is written then reads back
+    scaled = _rover_file(tmp_path, "adams", load_preset("lunar-rover").points / 1000.0, "m")
+    assert "did you give metres" in refused(capsys, "import", scaled)
+    status, _out, err = run(capsys, "import", scaled, "--skip-check", "size")
+    assert status == 0, err
+    assert "size = false" in (tmp_path / "m.toml").read_text()
+    np.testing.assert_array_equal(load(tmp_path / "m.toml").points,
+                                  load_preset("lunar-rover").points / 1000.0)
+
+
+def test_audit1_chrono_in_mm_and_x_forward_are_refused(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    pts = load_preset("lunar-rover").points
+    in_mm = _rover_file(tmp_path, "chrono", pts * 1000.0, "mm")  # mm numbers read as metres
+    line = refused(capsys, "sweep", in_mm, "--out", tmp_path / "o", *FAST)
+    assert f"{in_mm}: points" in line and "within ±100000 mm" in line
+    forward = pts.copy()
+    forward[:, 0] *= -1.0
+    iso = _rover_file(tmp_path, "chrono", forward, "iso")
+    line = refused(capsys, "sweep", iso, "--out", tmp_path / "o", *FAST)
+    assert f"{iso}: points.lca_front" in line and "x points rearward" in line
+
+
+def test_audit1_csv_metre_header_over_mm_and_x_forward_are_refused(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    csv_m = _edit(_rover_file(tmp_path, "csv", name="m"), "name,x_mm,y_mm,z_mm",
+                  "name,x [m],y [m],z [m]")
+    line = refused(capsys, "sweep", csv_m, "--out", tmp_path / "o", *FAST)
+    assert f"{csv_m}: points" in line and "within ±100000 mm" in line and "'m'" in line
+    forward = load_preset("lunar-rover").points.copy()
+    forward[:, 0] *= -1.0
+    for fmt in ("csv", "xlsx"):
+        path = _rover_file(tmp_path, fmt, forward, "iso")
+        line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
+        assert f"{path}: points.lca_front" in line and "x points rearward" in line
+
+
+def test_audit1_library_readers_check_every_format(tmp_path: Path) -> None:
+    from hardpoint.io import corner_from_text, corner_to_text
+
+    rover = load_preset("lunar-rover")
+    for fmt in ("adams", "chrono", "csv"):
+        text = corner_to_text(rover.with_points(rover.points * 25.4), fmt)
+        with pytest.raises(InputError, match="did you give inches"):
+            corner_from_text(text, fmt, source=f"x.{fmt}")
+        again = corner_from_text(text, fmt, source=f"x.{fmt}", skip_checks=("size",))
+        np.testing.assert_array_equal(again.points, rover.points * 25.4)
+
+
+# ---------------------------------------------------------------- audit 2: tracebacks
+# Deep nesting (RecursionError), broken workbooks (ParseError, ValueError, IndexError) and a
+# tls:// scheduler (TypeError) ended in tracebacks with exit status 1.
+
+DEEP = 1000
+
+
+def _xlsx(sheet_xml: str | None, *, extra: dict[str, str] | None = None) -> bytes:
+    """A workbook zipped by hand: one sheet holding ``sheet_xml`` (None: no worksheet)."""
+    import io
+    import zipfile
+
+    ct = ('<?xml version="1.0" encoding="UTF-8"?><Types xmlns="http://schemas.openxmlformats.'
+          'org/package/2006/content-types"><Default Extension="rels" ContentType="application/'
+          'vnd.openxmlformats-package.relationships+xml"/><Default Extension="xml" ContentType='
+          '"application/xml"/><Override PartName="/xl/workbook.xml" ContentType="application/'
+          'vnd.openxmlformats-officedocument.spreadsheetml.sheet.main+xml"/>'
+          + ('<Override PartName="/xl/worksheets/sheet1.xml" ContentType="application/vnd.'
+             'openxmlformats-officedocument.spreadsheetml.worksheet+xml"/>'
+             if sheet_xml is not None else '') + '</Types>')
+    rels = ('<?xml version="1.0" encoding="UTF-8"?><Relationships xmlns="http://schemas.'
+            'openxmlformats.org/package/2006/relationships"><Relationship Id="rId1" Type="'
+            'http://schemas.openxmlformats.org/officeDocument/2006/relationships/officeDocument"'
+            ' Target="xl/workbook.xml"/></Relationships>')
+    sheets = '<sheet name="hardpoints" sheetId="1" r:id="rId1"/>' if sheet_xml is not None else ""
+    book = ('<?xml version="1.0" encoding="UTF-8"?><workbook xmlns="http://schemas.openxmlformats'
+            '.org/spreadsheetml/2006/main" xmlns:r="http://schemas.openxmlformats.org/'
+            f'officeDocument/2006/relationships"><sheets>{sheets}</sheets></workbook>')
+    book_rels = ('<?xml version="1.0" encoding="UTF-8"?><Relationships xmlns="http://schemas.'
+                 'openxmlformats.org/package/2006/relationships">'
+                 + ('<Relationship Id="rId1" Type="http://schemas.openxmlformats.org/'
+                    'officeDocument/2006/relationships/worksheet" Target="worksheets/sheet1.xml"/>'
+                    if sheet_xml is not None else '') + '</Relationships>')
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("[Content_Types].xml", ct)
+        z.writestr("_rels/.rels", rels)
+        z.writestr("xl/workbook.xml", book)
+        z.writestr("xl/_rels/workbook.xml.rels", book_rels)
+        if sheet_xml is not None:
+            z.writestr("xl/worksheets/sheet1.xml", sheet_xml)
+        for name, text in (extra or {}).items():
+            z.writestr(name, text)
+    return buffer.getvalue()
+
+
+SHEET_HEAD = ('<?xml version="1.0" encoding="UTF-8"?><worksheet xmlns="http://schemas.'
+              'openxmlformats.org/spreadsheetml/2006/main"><sheetData>')
+SHEET_TAIL = "</sheetData></worksheet>"
+
+
+def _sheet_rows(x_of_first: str = "1697.45") -> str:
+    """The rover's table as inline-string and numeric cells."""
+    rover = load_preset("lunar-rover")
+    from hardpoint.names import POINTS
+
+    def row(i: int, cells: list[str]) -> str:
+        return f'<row r="{i}">' + "".join(cells) + "</row>"
+
+    def text(v: str) -> str:
+        return f'<c t="inlineStr"><is><t>{v}</t></is></c>'
+
+    rows = [row(1, [text(h) for h in ("name", "x_mm", "y_mm", "z_mm")])]
+    for i, (name, xyz) in enumerate(zip(POINTS, rover.points, strict=True), start=2):
+        values = [repr(float(c)) for c in xyz]
+        if i == 2:
+            values[0] = x_of_first
+        rows.append(row(i, [text(name), *(f"<c><v>{v}</v></c>" for v in values)]))
+    return "".join(rows)
+
+
+def test_audit2_hand_made_workbook_reads(tmp_path: Path) -> None:
+    from hardpoint.io import read_corner
+
+    path = tmp_path / "ok.xlsx"
+    path.write_bytes(_xlsx(SHEET_HEAD + _sheet_rows() + SHEET_TAIL))
+    np.testing.assert_array_equal(read_corner(path).points, load_preset("lunar-rover").points)
+
+
+@pytest.mark.parametrize("case, needle", [
+    ("truncated", "not an XLSX workbook"),
+    ("nan", "not a finite number"),
+    ("no sheet", "no worksheet"),
+    ("entity", "XML entities"),
+])
+def test_audit2_broken_workbooks_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                              case: str, needle: str) -> None:
+    full = SHEET_HEAD + _sheet_rows() + SHEET_TAIL
+    data = {"truncated": lambda: _xlsx(full[:len(full) // 2]),
+            "nan": lambda: _xlsx(SHEET_HEAD + _sheet_rows("NaN") + SHEET_TAIL),
+            "no sheet": lambda: _xlsx(None),
+            "entity": lambda: _xlsx(full.replace(
+                "<worksheet", '<!DOCTYPE w [<!ENTITY a "1697.45">]><worksheet').replace(
+                "<v>1697.45</v>", "<v>&a;</v>"))}[case]()
+    path = tmp_path / "bad.xlsx"
+    path.write_bytes(data)
+    line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
+    assert str(path) in line and needle in line and len(line) < 400
+
+
+@pytest.mark.parametrize("kind", ["corner", "study", "chrono"])
+def test_audit2_deep_nesting_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                         kind: str) -> None:
+    if kind == "chrono":
+        path = tmp_path / "deep.json"
+        path.write_text('{"Template": "DoubleWishbone", "x": ' + "[" * DEEP + "]" * DEEP + "}")
+        argv: list[object] = ["sweep", path, "--out", tmp_path / "o", *FAST]
+    else:
+        path = tmp_path / "deep.toml"
+        path.write_text(corner_text() + "\n[extra]\nx = " + "[" * DEEP + "]" * DEEP + "\n")
+        argv = (["sweep", path, "--out", tmp_path / "o", *FAST] if kind == "corner" else
+                ["study", path, "--out", tmp_path / "o"])
+    line = refused(capsys, *argv)
+    assert str(path) in line and "nested too deeply" in line
+
+
+def test_audit2_tls_scheduler_is_one_line(tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("distributed")
+    line = refused(capsys, "sensitivity", "--preset", "lunar-rover", "--scheduler",
+                   "tls://127.0.0.1:1", "--out", tmp_path / "o")
+    assert "--scheduler = 'tls://127.0.0.1:1'" in line and "TLS" in line
+
+
+def test_audit2_main_turns_a_stray_recursion_error_into_one_line(
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    from hardpoint.cli import safety
+
+    def deep(args: object, words: object) -> int:
+        raise RecursionError("maximum recursion depth exceeded")
+
+    monkeypatch.setattr(safety, "run_command", deep)
+    line = refused(capsys, "presets")
+    assert "nested too deeply" in line
+
+
+# ---------------------------------------------------------------- audit 3: decompression bomb
+
+def _bomb(rows: int, *, declared_size: bool = True) -> bytes:
+    """A workbook whose sheet holds the rover's table and then ``rows`` rows of text cells."""
+    import io
+    import zipfile
+
+    base = _xlsx(SHEET_HEAD + _sheet_rows() + "@@" + SHEET_TAIL)
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(io.BytesIO(base)) as src, \
+            zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as out:
+        for item in src.infolist():
+            text = src.read(item.filename).decode()
+            if item.filename != "xl/worksheets/sheet1.xml":
+                out.writestr(item.filename, text)
+                continue
+            head, tail = text.split("@@")
+            with out.open(item.filename, "w") as member:
+                member.write(head.encode())
+                row = b'<row><c t="inlineStr"><is><t>pad</t></is></c></row>'
+                chunk = row * 10_000
+                for _ in range(rows // 10_000):
+                    member.write(chunk)
+                member.write(tail.encode())
+    return buffer.getvalue()
+
+
+def test_audit3_decompression_bomb_is_refused_fast(tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "bomb.xlsx"
+    path.write_bytes(_bomb(3_000_000))
+    assert path.stat().st_size < 2_000_000  # a small file that unpacks to 150 MB
+    from hardpoint.io import read_corner
+
+    t0 = time.perf_counter()
+    with pytest.raises(InputError, match=r"unpacks to .* MB; a hardpoint table is at most"):
+        read_corner(path)
+    assert time.perf_counter() - t0 < 0.5
+    line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
+    assert str(path) in line and "xl/worksheets/sheet1.xml" in line
+
+
+def test_audit3_too_many_rows_are_refused_fast(tmp_path: Path) -> None:
+    from hardpoint.io import read_corner
+    from hardpoint.io.table import MAX_TABLE_ROWS
+
+    path = tmp_path / "rows.xlsx"
+    path.write_bytes(_bomb(2 * MAX_TABLE_ROWS))  # under the size cap, over the row cap
+    t0 = time.perf_counter()
+    with pytest.raises(InputError, match=f"more than {MAX_TABLE_ROWS:,} rows"):
+        read_corner(path)
+    assert time.perf_counter() - t0 < 1.0
+    csv_path = tmp_path / "rows.csv"
+    csv_path.write_text("name,x,y,z\n" + "pad,1,2,3\n" * (2 * MAX_TABLE_ROWS))
+    with pytest.raises(InputError, match=f"more than {MAX_TABLE_ROWS:,} rows"):
+        read_corner(csv_path)
+
+
+# ---------------------------------------------------------------- audit 4: duplicates, odd numbers
+
+@pytest.mark.parametrize("old, new, key", [
+    ('"Tierod": {', '"Tierod": {"Location Chassis": [0, 0, 0]},\n  "Tierod": {', "Tierod"),
+    ('"Location Upright": [', '"Location Upright": [0, 0, 0], "Location Upright": [',
+     "Location Upright"),
+])
+def test_audit4_chrono_duplicates_are_refused(tmp_path: Path, old: str, new: str,
+                                              key: str) -> None:
+    from hardpoint.io import read_corner
+
+    path = _edit(_rover_file(tmp_path, "chrono"), old, new)
+    with pytest.raises(InputError, match=f"{key}.*given twice"):
+        read_corner(path)
+
+
+def test_audit4_second_units_block_is_refused(tmp_path: Path) -> None:
+    from hardpoint.io import read_corner
+
+    path = _edit(_rover_file(tmp_path, "adams"), "[HARDPOINT]",
+                 "[UNITS]\n LENGTH  =  'inch'\n[HARDPOINT]")
+    with pytest.raises(InputError, match=r"line \d+: \[UNITS\].*given twice.*also at line"):
+        read_corner(path)
+
+
+@pytest.mark.parametrize("fmt", ["adams", "csv", "chrono"])
+@pytest.mark.parametrize("number", ["1_697.45", "\uff11\uff16\uff19\uff17.45"])
+def test_audit4_odd_numbers_are_refused(tmp_path: Path, fmt: str, number: str) -> None:
+    from hardpoint.io import read_corner
+
+    path = _rover_file(tmp_path, fmt)
+    written = "-1.69745" if fmt == "chrono" else "1697.45"
+    text = path.read_text(encoding="utf-8")
+    assert written in text
+    path.write_text(text.replace(written, ("-" if fmt == "chrono" else "") + number, 1),
+                    encoding="utf-8")
+    with pytest.raises(InputError) as info:
+        read_corner(path)
+    assert str(path) in str(info.value) and "\n" not in str(info.value)
+
+
+def test_audit4_chrono_comments_are_accepted(tmp_path: Path) -> None:
+    from hardpoint.io import read_corner
+
+    path = _rover_file(tmp_path, "chrono")
+    clean = read_corner(path)
+    text = path.read_text(encoding="utf-8")
+    text = "// a Chrono suspension\n/* written by hand,\n   two lines */\n" + text.replace(
+        '"Tierod": {', '"Tierod": { // the steering link\n').replace(
+        '"Type": "Suspension"', '"Type": /* kind */ "Suspension"').replace(
+        '"Comment": "', '"Comment": "see http://example.org/a // b /* c */ ')
+    path.write_text(text, encoding="utf-8")
+    again = read_corner(path)
+    np.testing.assert_array_equal(again.points, clean.points)
+    # a line error still points at the right line
+    path.write_text(text.replace('"Template"', "Template"), encoding="utf-8")
+    with pytest.raises(InputError, match=r", line 7: JSON"):
+        read_corner(path)
+
+
+@pytest.mark.parametrize("fmt", ["toml", "adams", "chrono", "csv"])
+def test_audit4_utf16_file_is_named(tmp_path: Path, fmt: str,
+                                    capsys: pytest.CaptureFixture[str]) -> None:
+    path = _rover_file(tmp_path, fmt)
+    text = path.read_text(encoding="utf-8")
+    for codec in ("utf-16", "utf-16-le", "utf-16-be"):  # with and without a byte-order mark
+        path.write_bytes(text.encode(codec))
+        line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
+        assert str(path) in line and "UTF-16" in line
+
+
+@pytest.mark.parametrize("command", ["sweep", "import"])
+def test_audit4_folder_or_fifo_without_extension_is_one_line(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], command: str) -> None:
+    folder = tmp_path / "corner"
+    folder.mkdir()
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    out = ["--out", tmp_path / "o", *FAST] if command == "sweep" else []
+    assert "is a folder, not a file" in refused(capsys, command, folder, *out)
+    assert "not a regular file" in refused(capsys, command, fifo, *out)

@@ -162,6 +162,10 @@ def _main(argv: Sequence[str] | None, terminated: list[int]) -> int:
         from hardpoint.cli import safety
 
         return safety.interrupted(args, words, exc, TERMINATED if terminated else 130)
+    except RecursionError:  # a reader that missed a deeply nested input file
+        print(f"{_name(args)}: error: an input file is nested too deeply (arrays or tables "
+              "hundreds of levels deep): not a file of hardpoint", file=sys.stderr)
+        return 2
     except MemoryError:
         print(f"{_name(args)}: error: out of memory; reduce the travel points, the "
               "population or the distance (see docs/limits.md)", file=sys.stderr)

@@ -55,6 +55,9 @@ SYMMETRIES = ("left/right", "left", "right", "single")
 CAMBER_NAMES = ("camber_angle", "static_camber", "static_camber_angle", "camber")
 TOE_NAMES = ("toe_angle", "static_toe", "static_toe_angle", "toe")
 
+SINGLE_BLOCKS = ("MDI_HEADER", "UNITS", "PARAMETER")
+"""Blocks read once: a second one (or a key given twice in one) is refused, not skipped."""
+
 _TOKEN = re.compile(r"'[^']*'|\"[^\"]*\"|[^\s'\"]+")
 _BLOCK = re.compile(r"^\[\s*([A-Za-z0-9_]+)\s*\]\s*$")
 
@@ -107,7 +110,12 @@ def _blocks(text: str, source: str) -> list[_Block]:
             continue
         if "=" in line and not line.startswith(("'", '"')) and not current.columns:
             key, _, value = line.partition("=")
-            current.keys[key.strip().upper()] = (value.strip(), number)
+            name = key.strip().upper()
+            if name in current.keys and current.name in SINGLE_BLOCKS:
+                raise InputError(f"{source}, line {number}", f"[{current.name}] {name}",
+                                 value.strip(), f"given twice: also at line "
+                                 f"{current.keys[name][1]}")
+            current.keys[name] = (value.strip(), number)
             continue
         if in_subblock:
             continue
@@ -126,14 +134,19 @@ def _key(block: _Block | None, key: str) -> tuple[str, int] | None:
     return _unquote(value).strip(), line
 
 
-def _units(blocks: dict[str, _Block], source: str, notes: list[str]) -> tuple[Decimal, str]:
+def _units(blocks: dict[str, _Block], source: str, notes: list[str]
+           ) -> tuple[Decimal, str, str]:
+    """``(mm per length unit, angle unit, how lengths were read)`` of the ``[UNITS]`` block."""
     units = blocks.get("UNITS")
     if units is None:
         notes.append("no [UNITS] block: lengths read as mm and angles as deg (ADAMS defaults)")
-        return Decimal(1), "deg"
+        return Decimal(1), "deg", "lengths read as mm (the file has no [UNITS] block)"
     length = _key(units, "LENGTH")
     factor = Decimal(1)
+    reading = "lengths read as mm ([UNITS] gives no LENGTH)"
     if length is not None:
+        reading = (f"lengths read as {length[0]} ([UNITS] LENGTH = {length[0]!r}, "
+                   f"line {length[1]})")
         found = length_factor(length[0])
         if found is None:
             raise InputError(f"{source}, line {length[1]}", "[UNITS] LENGTH", length[0],
@@ -153,7 +166,7 @@ def _units(blocks: dict[str, _Block], source: str, notes: list[str]) -> tuple[De
         raise InputError(f"{source}, line {force[1]}", "[UNITS] FORCE", force[0],
                          f"force unit hardpoint cannot map (expected one of "
                          f"{', '.join(FORCE_UNITS)})")
-    return factor, angle_unit
+    return factor, angle_unit, reading
 
 
 def _table_rows(block: _Block, expected: tuple[str, ...], source: str
@@ -229,7 +242,8 @@ def _parameters(block: _Block | None, angle_unit: str, source: str, side: str | 
 
 
 def parse(text: str, source: str = "<adams>", *, side: str | None = None,
-          defaults: Corner | None = None, name: str | None = None) -> Imported:
+          defaults: Corner | None = None, name: str | None = None,
+          skip_checks: tuple[str, ...] = ()) -> Imported:
     """Read the corner of an ADAMS/Car subsystem or assembly file's text.
 
     Parameters
@@ -245,6 +259,9 @@ def parse(text: str, source: str = "<adams>", *, side: str | None = None,
         Wheel, vehicle and tyre data for what the file lacks.
     name : str or None
         Name of the corner (default: the file's stem).
+    skip_checks : tuple of str
+        Plausibility checks to switch off (see
+        :func:`hardpoint.io.corner_file.check_read_points`).
 
     Raises
     ------
@@ -254,7 +271,11 @@ def parse(text: str, source: str = "<adams>", *, side: str | None = None,
     blocks_list = _blocks(text, source)
     blocks: dict[str, _Block] = {}
     for block in blocks_list:
-        blocks.setdefault(block.name, block)
+        earlier = blocks.setdefault(block.name, block)
+        if earlier is not block and block.name in SINGLE_BLOCKS:
+            raise InputError(f"{source}, line {block.line}", f"[{block.name}]", None,
+                             f"the block is given twice: also at line {earlier.line} "
+                             "(which one holds the file's data?)")
     header = blocks.get("MDI_HEADER")
     if header is None:
         raise InputError(source, "[MDI_HEADER]", None,
@@ -267,7 +288,7 @@ def parse(text: str, source: str = "<adams>", *, side: str | None = None,
                          "'sub' or 'asy'; property files such as 'tir' or 'spr' hold no "
                          "hardpoints)")
     notes: list[str] = []
-    factor, angle_unit = _units(blocks, source, notes)
+    factor, angle_unit, reading = _units(blocks, source, notes)
     rows: list[PointRow] = []
     for block in blocks_list:
         if block.name == "HARDPOINT":
@@ -283,7 +304,10 @@ def parse(text: str, source: str = "<adams>", *, side: str | None = None,
     data = FileData()
     _parameters(blocks.get("PARAMETER"), angle_unit, source, side, data)
     stem = name if name is not None else _stem(source)
-    return build_corner(source, "adams", points, stem, data, defaults, notes)
+    return build_corner(source, "adams", points, stem, data, defaults, notes,
+                        skip_checks=skip_checks, reading=reading,
+                        frame_hint="x forward (ISO) coordinates in an ADAMS/Car file "
+                                   "(x rearward)")
 
 
 def _stem(source: str) -> str:
