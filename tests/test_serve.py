@@ -313,6 +313,8 @@ def test_upload_round_trip_and_refusals():
     with pytest.raises(InputError, match="unknown corner file type"):
         corner_from_upload(b"x", "corner.exe")
     with pytest.raises(InputError, match="not UTF-8"):
+        corner_from_upload(b"name = 'caf\xe9'", "c.toml")
+    with pytest.raises(InputError, match="UTF-16 LE"):  # a UTF-16 byte-order mark is named
         corner_from_upload(b"\xff\xfe", "c.toml")
     with pytest.raises(InputError) as info:
         corner_from_upload(preset_text("lunar-rover").replace("130.02", '"a"').encode(),
