@@ -46,7 +46,7 @@ def test_writes_every_file(run_all) -> None:
     for name in (*OUTPUTS, "checkpoint.npz"):
         assert (out / name).is_file(), name
     assert not [p for p in out.iterdir() if p.name.startswith(".")]  # no temporary files
-    assert "comprehensive wear work" in printed and "change, %" in printed
+    assert "comprehensive wear work" in printed and "% (less)" in printed
     assert "constraint" in printed and "-4 <= Cs <= -3 deg" in printed
 
 
@@ -103,7 +103,7 @@ def test_summary_matches_independent_sweeps(run_all) -> None:
         after = float(np.ptp(getattr(sa, metric)))
         assert doc[key]["range_before_deg"] == pytest.approx(before, rel=1e-12)
         assert doc[key]["range_after_deg"] == pytest.approx(after, rel=1e-12)
-        assert doc[key]["reduction_pct"] == pytest.approx(100.0 * (1.0 - after / before))
+        assert doc[key]["change_pct"] == pytest.approx(100.0 * (after / before - 1.0))
     f1 = doc["objectives"]["f1"]
     assert f1["before"] == pytest.approx(sb.camber_deg[0] - sb.camber_deg[-1])
     assert f1["after"] == pytest.approx(sa.camber_deg[0] - sa.camber_deg[-1])

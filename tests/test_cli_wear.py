@@ -69,7 +69,7 @@ def test_compare_with_preset_and_with_file(tmp_path: Path, capsys) -> None:
                    "--out", str(out)])
         assert rc == 0
         printed = capsys.readouterr().out
-        assert "change, %" in printed and "positive = less wear after" in printed
+        assert "negative = less wear after" in printed and "% (less)" in printed
         doc = json.loads((out / "wear.json").read_text())
         cmp_doc = doc["compare"]
         assert cmp_doc["before"] == "lunar-rover"
@@ -78,7 +78,7 @@ def test_compare_with_preset_and_with_file(tmp_path: Path, capsys) -> None:
         assert row["before_nmm"] == pytest.approx(doc["comprehensive_nmm"])
         assert row["after_nmm"] == pytest.approx(cmp_doc["other"]["comprehensive_nmm"])
         assert row["change_pct"] == pytest.approx(
-            100.0 * (1.0 - row["after_nmm"] / row["before_nmm"]))
+            100.0 * (row["after_nmm"] / row["before_nmm"] - 1.0))
         assert f"{row['change_pct']:+.2f}" in printed
         table = pd.read_csv(out / "wear_compare.csv")
         assert list(table["figure"]) == [f for f, _ in SUMMARY_FIGURES]

@@ -133,6 +133,30 @@ def test_report_shows_the_build_ready_design_beside_the_on_paper_optimum(
         assert f"<td>{name}</td>" in section, name
 
 
+def test_one_sign_convention_for_change_in_the_terminal_json_and_report(
+        tmp_path: Path, capsys) -> None:
+    """A change reads ``-97.5 % (less)`` everywhere: the terminal outcome, summary.json (its
+    ``change_pct`` and ``change_definition``) and the report's summary."""
+    (tmp_path / "s.toml").write_text(SHORT_STUDY.replace('mode = "both"', 'mode = "exact"'))
+    assert main(["study", str(tmp_path / "s.toml"), "--out", str(tmp_path / "o")]) == 0
+    printed = capsys.readouterr().out
+    summary = json.loads((tmp_path / "o" / "optimize" / "summary.json").read_text())
+    report = (tmp_path / "o" / "report.html").read_text()
+    assert summary["change_definition"].endswith("negative = less after")
+    for key in ("f1", "f2"):
+        o = summary["objectives"][key]
+        pct = o["change_pct"]
+        assert pct == pytest.approx(100.0 * (o["after"] / o["before"] - 1.0))
+        text = f"{pct:+.1f} % ({'less' if pct < 0 else 'more'})"
+        assert text in printed, (key, text)
+        assert text in report, (key, text)
+    w = summary["wear"]["figures"]["comprehensive_nmm"]
+    assert w["change_pct"] < 0.0 < w["before_nmm"] - w["after_nmm"]
+    text = f"{w['change_pct']:+.1f} % (less)"
+    assert text in printed and text in report
+    assert "positive = less" not in printed and "positive = less" not in report
+
+
 def test_report_tables_carry_what_a_reader_needs(finished: Path) -> None:
     text = (finished / "report.html").read_text()
     chosen = load(finished / "optimize" / "chosen.toml")

@@ -153,9 +153,9 @@ def test_compare(tyre) -> None:
         b = getattr(before.summary, row.figure)
         a = getattr(after.summary, row.figure)
         assert row.before_nmm == b and row.after_nmm == a
-        assert row.change_pct == pytest.approx(100.0 * (1.0 - a / b), rel=1e-13)
+        assert row.change_pct == pytest.approx(100.0 * (a / b - 1.0), rel=1e-13)
     # wear ~ slip^2 at small slip: halving the toe slip^2 roughly halves the toe part
-    assert 40.0 < comp.row("toe_part_nmm").change_pct < 60.0
+    assert -60.0 < comp.row("toe_part_nmm").change_pct < -40.0
     same = compare(before, before)
     assert all(r.change_pct == 0.0 for r in same.rows)
     d = json.loads(json.dumps(comp.to_dict()))
@@ -166,10 +166,11 @@ def test_compare(tyre) -> None:
 
 
 def test_relative_change() -> None:
-    assert relative_change_pct(200.0, 150.0) == pytest.approx(25.0)
-    assert relative_change_pct(100.0, 130.0) == pytest.approx(-30.0)
+    """100 (after / before - 1): negative = less after (hardpoint.change)."""
+    assert relative_change_pct(200.0, 150.0) == pytest.approx(-25.0)
+    assert relative_change_pct(100.0, 130.0) == pytest.approx(30.0)
     assert math.isnan(relative_change_pct(0.0, 1.0))
-    assert np.allclose(relative_change_pct([1.0, 2.0], [0.5, 2.0]), [50.0, 0.0])
+    assert np.allclose(relative_change_pct([1.0, 2.0], [0.5, 2.0]), [-50.0, 0.0])
 
 
 def test_compare_needs_the_same_tyre_mode_and_travel(tyre) -> None:

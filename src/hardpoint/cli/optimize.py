@@ -23,6 +23,7 @@ import re
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from hardpoint.change import pct_text
 from hardpoint.cli.common import add_corner_args, add_force_arg, add_space_args, add_travel_arg
 from hardpoint.cli.robust_args import add_robust_args, robust_lines, robust_settings_from_args
 from hardpoint.defaults import (
@@ -308,10 +309,6 @@ def build_ready_lines(br: BuildReadySummary) -> list[str]:
     return lines
 
 
-def _pct(value: float | None) -> str:
-    return "n/a" if value is None else f"{value:.1f} %"
-
-
 def show(done: OptimizeRun, options: OptimizeOptions) -> None:
     """Print the outcome of :func:`hardpoint.pipeline.run_optimize`."""
     from hardpoint.cli.wear import comparison_table
@@ -337,7 +334,7 @@ def show(done: OptimizeRun, options: OptimizeOptions) -> None:
         floor = floors.get(text)
         limit = "" if floor is None else f"; the constraints allow no less than {floor:g}"
         print(f"f{j + 1} = {text}: {f.before:.4f} -> {f.after:.4f} {unit} "
-              f"(reduction {_pct(f.reduction_pct)}{limit})")
+              f"(change {pct_text(f.change_pct)}{limit})")
     print(f"camber range over the stroke: {summary.camber.before_deg:.4f} -> "
           f"{summary.camber.after_deg:.4f} deg; toe range: {summary.toe.before_deg:.4f} -> "
           f"{summary.toe.after_deg:.4f} deg")

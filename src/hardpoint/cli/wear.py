@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
+from hardpoint.change import pct_text
 from hardpoint.cli.common import add_corner_args, add_out_arg, add_travel_arg
 from hardpoint.defaults import CAMBER_MODE, CAMBER_MODES
 from hardpoint.names import PRESETS
@@ -66,14 +67,14 @@ def comparison_table(comp: WearComparison, head: str | None = None) -> str:
     b, a = comp.before.name, comp.after.name
     wb, wa = max(len(b), 12), max(len(a), 12)
     if head is None:
-        lines = [f"{'before / after, N·mm':<{width}}  {b:>{wb}}  {a:>{wa}}  {'change, %':>10}"]
+        lines = [f"{'before / after, N·mm':<{width}}  {b:>{wb}}  {a:>{wa}}  {'change':>16}"]
     else:
         wb = wa = 12
-        lines = [f"{head:<{width}}  {'before':>12}  {'after':>12}  {'change, %':>10}"]
+        lines = [f"{head:<{width}}  {'before':>12}  {'after':>12}  {'change':>16}"]
     for (_, desc), row in zip(SUMMARY_FIGURES, comp.rows, strict=True):
         lines.append(f"{desc:<{width}}  {row.before_nmm:>{wb}.6g}  {row.after_nmm:>{wa}.6g}  "
-                     f"{row.change_pct:>+10.2f}")
-    lines.append("change = 100 (1 - after/before): positive = less wear after")
+                     f"{pct_text(row.change_pct, 2):>16}")
+    lines.append("change = 100 (after/before - 1): negative = less wear after")
     return "\n".join(lines)
 
 

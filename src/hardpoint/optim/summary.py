@@ -13,6 +13,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from hardpoint.change import CHANGE_DEFINITION, change_pct
 from hardpoint.io.documents import Document, Fields, finite_or_none
 from hardpoint.io.files import json_number
 from hardpoint.kinematics.sweep import Sweep
@@ -23,17 +24,9 @@ from hardpoint.tyre.report import WearChange
 from hardpoint.tyre.wear import WearComparison
 
 SUMMARY_KIND = "hardpoint.optimization_summary"
-SUMMARY_VERSION = 1
-CHANGE_DEFINITION = "reduction_pct = 100 * (1 - after / before): positive = smaller after"
-
-
-def reduction_pct(before: float, after: float) -> float | None:
-    """``100 (1 - after / before)``, percent; None when ``before`` is 0.
-
-    >>> reduction_pct(2.0, 0.5)
-    75.0
-    """
-    return None if before == 0.0 else 100.0 * (1.0 - after / before)
+SUMMARY_VERSION = 2
+"""Version 2: every change is ``change_pct = 100 (after / before - 1)``, negative = smaller
+after (version 1: ``reduction_pct = 100 (1 - after / before)``, positive = smaller)."""
 
 
 @dataclass(frozen=True)
@@ -42,22 +35,22 @@ class RangeChange:
 
     before_deg: float
     after_deg: float
-    reduction_pct: float | None
+    change_pct: float | None
 
     @classmethod
     def of(cls, before: Sweep, after: Sweep, metric: str) -> RangeChange:
         b = float(np.max(getattr(before, metric)) - np.min(getattr(before, metric)))
         a = float(np.max(getattr(after, metric)) - np.min(getattr(after, metric)))
-        return cls(b, a, reduction_pct(b, a))
+        return cls(b, a, change_pct(b, a))
 
     def to_dict(self) -> dict[str, Any]:
         return {"range_before_deg": self.before_deg, "range_after_deg": self.after_deg,
-                "reduction_pct": self.reduction_pct}
+                "change_pct": self.change_pct}
 
     @classmethod
     def from_fields(cls, f: Fields) -> RangeChange:
         return cls(f.real("range_before_deg"), f.real("range_after_deg"),
-                   f.number("reduction_pct"))
+                   f.number("change_pct"))
 
 
 @dataclass(frozen=True)
@@ -67,16 +60,16 @@ class ObjectiveChange:
     definition: str
     before: float
     after: float
-    reduction_pct: float | None
+    change_pct: float | None
 
     def to_dict(self) -> dict[str, Any]:
         return {"definition": self.definition, "before": self.before, "after": self.after,
-                "reduction_pct": self.reduction_pct}
+                "change_pct": self.change_pct}
 
     @classmethod
     def from_fields(cls, f: Fields) -> ObjectiveChange:
         return cls(f.text("definition"), f.real("before"), f.real("after"),
-                   f.number("reduction_pct"))
+                   f.number("change_pct"))
 
 
 @dataclass(frozen=True)
@@ -337,7 +330,7 @@ class OptimizationSummary(Document):
             b, a = float(result.baseline_F[j]), float(result.F[c, j])
             unit = Constraint(text, text, lower=0.0).unit
             objectives[f"f{j + 1}"] = ObjectiveChange(f"{text}, {unit}", b, a,
-                                                      reduction_pct(b, a))
+                                                      change_pct(b, a))
         errors = None
         if result.surrogate_error is not None:
             errors = {r: SurrogateCheck(finite_or_none(e.max_abs), finite_or_none(e.rms),
@@ -428,4 +421,4 @@ class OptimizationSummary(Document):
 
 __all__ = ["SUMMARY_KIND", "SUMMARY_VERSION", "ConstraintCheck", "ObjectiveChange",
            "OptimizationSummary", "RangeChange", "RunFacts", "SearchFacts", "SurrogateCheck",
-           "VariableChange", "reduction_pct"]
+           "VariableChange"]

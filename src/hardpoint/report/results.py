@@ -17,6 +17,7 @@ from typing import Any
 import pandas as pd
 
 from hardpoint.analyses.summary import AnalysesSummary
+from hardpoint.change import CHANGE_DEFINITION
 from hardpoint.doe.fit_report import FitReport
 from hardpoint.doe.sensitivity import Selection
 from hardpoint.drive.report import DriveReport
@@ -25,7 +26,7 @@ from hardpoint.errors import InputError
 from hardpoint.names import GUARD_RESPONSES
 from hardpoint.optim.build_ready_report import BuildReadySummary
 from hardpoint.optim.robust_report import RobustComparison
-from hardpoint.optim.summary import CHANGE_DEFINITION, OptimizationSummary
+from hardpoint.optim.summary import OptimizationSummary
 
 ON_BOUND_SHARE = 0.01
 """A variable closer to a bound than this share of its range is reported "on the bound"."""
@@ -124,7 +125,7 @@ class Objective:
     definition: str
     before: float
     after: float
-    reduction_pct: float
+    change_pct: float
     floor: float | None = None
 
 
@@ -205,7 +206,7 @@ class Optimisation:
         search = doc.search
         floors = {} if search is None else search.floors
         objectives = tuple(Objective(k, o.definition, o.before, o.after,
-                                     math.nan if o.reduction_pct is None else o.reduction_pct,
+                                     math.nan if o.change_pct is None else o.change_pct,
                                      floors.get(o.definition.split(",")[0].strip()))
                            for k, o in doc.objectives.items())
         wear = tuple(WearFigure(k, f.before_nmm, f.after_nmm,

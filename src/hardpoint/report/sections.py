@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
+from hardpoint.change import change_text, pct_text
 from hardpoint.io.study_file import ROBUST_STAGE
 from hardpoint.kinematics.oracle import agreement
 from hardpoint.kinematics.outline import pose_outlines
@@ -84,14 +85,6 @@ WEAR_NAMES = {"comprehensive_nmm": "mean over the stroke (comprehensive)",
               "jounce_end_nmm": "at maximum jounce"}
 
 
-def _pct_change(before: float, after: float) -> str:
-    if before == 0.0:
-        return "–"
-    change = 100.0 * (after / before - 1.0)
-    word = "less" if change < 0 else "more"
-    return f"{change:+.1f} % ({word})"
-
-
 def next_step(opt: Optimisation) -> str:
     """What to try when no design satisfies every constraint."""
     if opt.feasibility is not None and opt.feasibility.next_step:
@@ -132,13 +125,13 @@ def summary(results: StudyResults, verdict: tuple[str, str]) -> report.Section:
     for o in opt.objectives:
         floor = "" if o.floor is None else f"; constraint floor {o.floor:.4f}"
         items.append((f"{o.key} = {o.definition}",
-                      f"{o.before:.4f} → {o.after:.4f}, {-o.reduction_pct:+.1f} %{floor}", ""))
+                      f"{o.before:.4f} → {o.after:.4f}, {pct_text(o.change_pct)}{floor}", ""))
     for key in ("comprehensive_nmm", "toe_part_nmm", "camber_part_nmm"):
         w = opt.wear_figure(key)
         if w is not None:
             items.append((f"wear work, {WEAR_NAMES[key]}",
                           f"{w.before_nmm:.1f} → {w.after_nmm:.1f} N·mm, "
-                          f"{_pct_change(w.before_nmm, w.after_nmm)}",
+                          f"{change_text(w.before_nmm, w.after_nmm)}",
                           "good" if w.after_nmm <= w.before_nmm else "bad"))
     if results.robust is not None:
         items += robust_facts(results.robust)
@@ -390,7 +383,7 @@ def chosen_design(results: StudyResults) -> report.Section:
                                          "bounds used", "on a bound"], rows, sortable=True,
                            row_css=css, table_id="changes")
     wear_rows = [[WEAR_NAMES.get(w.key, w.key), f"{w.before_nmm:.2f}", f"{w.after_nmm:.2f}",
-                  _pct_change(w.before_nmm, w.after_nmm)] for w in opt.wear]
+                  change_text(w.before_nmm, w.after_nmm)] for w in opt.wear]
     resp_rows = [[k, RESPONSE_DESCRIPTIONS.get(k, GUARD_DESCRIPTIONS.get(k, "")),
                   f"{opt.responses_before.get(k, math.nan):.4f}", f"{v:.4f}"]
                  for k, v in opt.responses_after.items()]

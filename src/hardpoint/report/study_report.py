@@ -21,6 +21,7 @@ from pathlib import Path
 
 from hardpoint import __version__, palette
 from hardpoint.analyses.summary import AnalysesSummary
+from hardpoint.change import pct_text
 from hardpoint.corner import Corner
 from hardpoint.drive.report import DriveReport
 from hardpoint.drive.wear_report import DriveWearReport
@@ -179,11 +180,11 @@ def outcome_lines(settings: StudySettings, out: Path, report_path: Path) -> list
         lines.append(f"  next step: {sections.next_step(opt)}")
     for o in opt.objectives:
         lines.append(f"{o.key} = {o.definition}: {o.before:.4f} -> {o.after:.4f} "
-                     f"({-o.reduction_pct:+.1f} %)")
+                     f"({pct_text(o.change_pct)})")
     w = opt.wear_figure("comprehensive_nmm")
     if w is not None:
         lines.append(f"wear work, mean over the stroke: {w.before_nmm:.1f} -> {w.after_nmm:.1f} "
-                     f"N·mm per contact passage ({-w.change_pct:+.1f} %)")
+                     f"N·mm per contact passage ({pct_text(w.change_pct)})")
     worst = opt.worst
     if worst is not None:
         met = ("met" if worst.margin >= 0.0 else "met within the tolerance") \

@@ -11,13 +11,15 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
+from hardpoint.change import CHANGE_DEFINITION
 from hardpoint.io.documents import Document, Fields, finite_or_none
 from hardpoint.io.files import json_number
 from hardpoint.tyre.wear import SUMMARY_FIGURES, SweepWear, WearComparison
 
 WEAR_KIND = "hardpoint.wear"
-WEAR_VERSION = 1
-CHANGE_DEFINITION = "100 * (1 - after / before): positive = less wear after"
+WEAR_VERSION = 2
+"""Version 2: ``change_pct`` is ``100 (after / before - 1)``, negative = less wear (version 1:
+``100 (1 - after / before)``, positive = less)."""
 FIGURES: tuple[str, ...] = tuple(name for name, _ in SUMMARY_FIGURES)
 """The figure names, in table order: ``comprehensive_nmm``, ``camber_part_nmm``, ..."""
 
@@ -97,8 +99,8 @@ class CornerWear:
 
 @dataclass(frozen=True)
 class FigureChange:
-    """One figure before and after, N·mm; ``change_pct = 100 (1 - after / before)``
-    (None when ``before`` is 0)."""
+    """One figure before and after, N·mm; ``change_pct = 100 (after / before - 1)``,
+    negative = less wear (None when ``before`` is 0)."""
 
     before_nmm: float
     after_nmm: float

@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.change import CHANGE_DEFINITION
 from hardpoint.defaults import CAMBER_MODES
 from hardpoint.errors import InputError
 from hardpoint.tyre.brush import ARGUMENT
@@ -379,7 +380,7 @@ class ComparisonRow:
     before_nmm, after_nmm : float
         Values, N·mm.
     change_pct : float
-        ``100 (1 - after / before)``: positive = less wear after; NaN if ``before`` is 0.
+        ``100 (after / before - 1)``: negative = less wear after; NaN if ``before`` is 0.
     """
 
     figure: str
@@ -394,11 +395,12 @@ class ComparisonRow:
 
 
 def relative_change_pct(before: npt.ArrayLike, after: npt.ArrayLike) -> FloatArray | float:
-    """``100 (1 - after / before)``, percent (NaN where ``before`` is 0)."""
+    """``100 (after / before - 1)``, percent, negative = less after (NaN where ``before``
+    is 0): :data:`hardpoint.change.CHANGE_DEFINITION`."""
     b = np.asarray(before, dtype=np.float64)
     a = np.asarray(after, dtype=np.float64)
     with np.errstate(divide="ignore", invalid="ignore"):
-        out = np.where(b != 0.0, 100.0 * (1.0 - a / np.where(b != 0.0, b, 1.0)), np.nan)
+        out = np.where(b != 0.0, 100.0 * (a / np.where(b != 0.0, b, 1.0) - 1.0), np.nan)
     return _scalar_or_array(out)
 
 
@@ -429,14 +431,14 @@ class WearComparison:
         """Names, mode and one entry per figure ``{before_nmm, after_nmm, change_pct}``."""
         return {
             "before": self.before.name, "after": self.after.name, "mode": self.before.mode,
-            "change_definition": "100 * (1 - after / before): positive = less wear after",
+            "change_definition": CHANGE_DEFINITION,
             "figures": {r.figure: {k: v for k, v in r.to_dict().items() if k != "figure"}
                         for r in self.rows},
         }
 
 
 def compare(before: SweepWear, after: SweepWear) -> WearComparison:
-    """Compare two wear results; the relative change is ``100 (1 - after / before)``.
+    """Compare two wear results; the relative change is ``100 (after / before - 1)``.
 
     Raises
     ------
