@@ -241,3 +241,33 @@ def test_heatmap_twin_shows_the_same_cells() -> None:
     assert list(a.data[0].x) == [t.get_text() for t in ax.get_xticklabels()]
     np.testing.assert_array_equal(np.asarray(a.data[0].z), ax.images[0].get_array())
     assert [label.startswith("▶") for label in a.data[0].y] == sel
+
+
+def test_side_effects_name_a_sign_flip_a_moved_mean_and_a_wider_range() -> None:
+    from types import SimpleNamespace
+
+    from hardpoint.report.sections import SIDE_EFFECT_CURVES, side_effects
+
+    flat = np.linspace(-1.0, 1.0, 11)
+    base = {m: 5.0 + flat for m, _, _ in SIDE_EFFECT_CURVES}
+    same = side_effects(SimpleNamespace(**base), SimpleNamespace(**base))
+    assert same == []
+    moved = dict(base, scrub_radius_mm=-5.0 + flat, trail_mm=20.0 + flat,
+                 caster_deg=5.0 + 3.0 * flat)
+    text = side_effects(SimpleNamespace(**base), SimpleNamespace(**moved))
+    assert len(text) == 3
+    assert text[0].startswith("the scrub radius changes sign")
+    assert "mean of +5.00 to +20.00 mm" in text[1]
+    assert "ranges over 6.00 deg where the baseline's ranges over 2.00" in text[2]
+
+
+def test_distinct_rows_keep_the_chosen_design_among_its_equals() -> None:
+    import pandas as pd
+
+    from hardpoint.report.sections import distinct_rows
+
+    table = pd.DataFrame({"design": [0, 1, 2, 3], "f1": [3.0, 3.00001, 3.00001, 4.0],
+                          "feasible": [True] * 4, "chosen": [False, False, True, False]})
+    shown, dropped = distinct_rows(table, {"f1": "{:.4f}"})
+    assert dropped == 2 and list(shown["design"]) == [2, 3]
+    assert shown["chosen"].sum() == 1

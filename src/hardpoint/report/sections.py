@@ -20,7 +20,7 @@ from hardpoint.io.study_file import ROBUST_STAGE
 from hardpoint.kinematics.oracle import agreement
 from hardpoint.kinematics.outline import pose_outlines
 from hardpoint.kinematics.responses import baseline_kpi_deg
-from hardpoint.kinematics.sweep import sweep
+from hardpoint.kinematics.sweep import Sweep, sweep
 from hardpoint.names import POINTS, RESPONSE_DESCRIPTIONS, dv_number
 from hardpoint.optim.build_ready_report import NEAR_BOX_MM, BuildReadySummary
 from hardpoint.optim.constraints import parse_expression
@@ -106,18 +106,129 @@ def next_step(opt: Optimisation) -> str:
 
 
 # ------------------------------------------------------------------------------ summary
+ACTIVE_MARGIN = 1e-3
+"""Without a build-ready stage, a constraint whose margin is below this share of its
+normalisation (deg or mm) counts as active."""
+
+
+def _outcome(opt: Optimisation, br: BuildReadySummary | None) -> str:
+    if not opt.feasible:
+        return "no feasible design: the least-violating one is shown"
+    if br is None:
+        return "feasible compromise design, on paper (no build-ready stage)"
+    return ("build-ready design" if br.met else
+            "NOT build-ready: the highest-yield design found is shown")
+
+
+def _active_limits(opt: Optimisation, br: BuildReadySummary | None) -> tuple[str, str]:
+    """The constraints at or near their limit at the delivered design, counted: within
+    1 sigma of its build scatter (build-ready), else within :data:`ACTIVE_MARGIN`."""
+    if br is not None:
+        d = br.designs["delivered"]
+        near = d.near_limits(br.sigma)
+        return (f"{len(near)} of {len(d.margins)} constraints within 1 σ of their build scatter "
+                f"of a limit" + (f": {', '.join(near)}" if near else "")
+                + f"; the nearest, {min(d.margins, key=lambda k: d.margins[k] / br.sigma[k])},"
+                f" {min(m / br.sigma[k] for k, m in d.margins.items()):.1f} σ inside",
+                "warn" if near else "good")
+    near = tuple(c.name for c in opt.constraints if c.margin < ACTIVE_MARGIN)
+    return (f"{len(near)} of {len(opt.constraints)} constraints on their limit (margin below "
+            f"{ACTIVE_MARGIN:g})" + (f": {', '.join(near)}" if near else ""),
+            "warn" if near else "good")
+
+
+SIDE_EFFECT_SHARE = 0.5
+"""A curve the objectives do not see is named in the summary when its range or its mean
+moves by more than this share of the baseline's (or its sign flips)."""
+
+SIDE_EFFECT_CURVES: tuple[tuple[str, str, str], ...] = (
+    ("scrub_radius_mm", "scrub radius", "mm"),
+    ("trail_mm", "mechanical trail", "mm"),
+    ("wheel_center_x_shift_mm", "wheel-centre fore-aft shift (recession)", "mm"),
+    ("caster_deg", "caster", "deg"),
+    ("kpi_deg", "KPI", "deg"),
+)
+"""The curves checked for side effects: (metric, name, unit)."""
+
+
+def side_effects(before: Sweep, after: Sweep) -> list[str]:
+    """One sentence for each curve of :data:`SIDE_EFFECT_CURVES` whose sign flips, or whose
+    range or mean over the stroke moves by more than :data:`SIDE_EFFECT_SHARE` of the
+    baseline's."""
+    out = []
+    for metric, name, unit in SIDE_EFFECT_CURVES:
+        b = np.asarray(getattr(before, metric), dtype=float).ravel()
+        a = np.asarray(getattr(after, metric), dtype=float).ravel()
+        if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+            continue
+        b_lo, b_hi, a_lo, a_hi = b.min(), b.max(), a.min(), a.max()
+        span = f"{b_lo:+.1f} … {b_hi:+.1f} → {a_lo:+.1f} … {a_hi:+.1f} {unit}"
+        flips = (b_lo > 0.0 and a_hi < 0.0) or (b_hi < 0.0 and a_lo > 0.0)
+        rb, ra = b_hi - b_lo, a_hi - a_lo
+        mb, ma = float(np.mean(b)), float(np.mean(a))
+        scale = max(abs(mb), rb, 1e-9)
+        parts = []
+        if flips:
+            parts.append("changes sign")
+        if abs(ma - mb) > SIDE_EFFECT_SHARE * scale:
+            parts.append(f"moves from a mean of {mb:+.2f} to {ma:+.2f} {unit}")
+        if rb > 0.0 and abs(ra - rb) > SIDE_EFFECT_SHARE * rb:
+            parts.append(f"ranges over {ra:.2f} {unit} where the baseline's ranges over "
+                         f"{rb:.2f}")
+        if parts:
+            out.append(f"the {name} " + " and ".join(parts) + f" ({span})")
+    return out
+
+
+def side_effect_blocks(results: StudyResults) -> list[Any]:
+    """The side effects of the delivered design that no objective sees, in one warning."""
+    effects = side_effects(results.baseline.sweep, results.chosen_design.sweep)
+    if not effects:
+        return []
+    return [report.Text("What the objectives do not see (read the curves before building): "
+                        + "; ".join(effects) + ".", "warn")]
+
+
+def _headline(results: StudyResults) -> str:
+    """The result in one sentence: the design delivered, its yield and what changed."""
+    opt, br = results.chosen, results.build_ready
+    changes = "; ".join(f"{o.key} = {o.definition.split(',')[0]} {o.before:.3f} → "
+                        f"{o.after:.3f} ({pct_text(o.change_pct)})" for o in opt.objectives)
+    w = opt.wear_figure("comprehensive_nmm")
+    wear = "" if w is None else (f"; wear work {w.before_nmm:.1f} → {w.after_nmm:.1f} N·mm "
+                                 f"({pct_text(w.change_pct)})")
+    where = f"{opt.stage}/chosen.toml"
+    if br is None:
+        head = (f"Delivered: the on-paper compromise ({where}), its yield as built not "
+                "assessed (build_ready = false)." if opt.feasible else
+                f"No feasible design: the least-violating one ({where}).")
+    else:
+        d = br.designs["delivered"]
+        head = (f"Delivered: the build-ready design ({where}), "
+                f"{100 * d.yield_value:.2f} % [{100 * d.yield_low:.2f}, "
+                f"{100 * d.yield_high:.2f}] of corners built to {br.tolerances} meet every "
+                f"constraint ({br.alignment}; the on-paper optimum: "
+                f"{100 * br.designs['nominal'].yield_value:.2f} %)."
+                if br.met else
+                f"NOT build-ready ({where}): the best design found meets every constraint "
+                f"in {100 * d.yield_value:.2f} % of built corners, below the "
+                f"{100 * br.min_yield:g} % target.")
+    return f"{head} Against the baseline: {changes}{wear}."
+
+
 def summary(results: StudyResults, verdict: tuple[str, str]) -> report.Section:
     opt = results.chosen
+    br = results.build_ready
     items: list[tuple[str, str, str]] = []
-    items.append(("outcome", ("feasible compromise design" if opt.feasible else
-                              "no feasible design: the least-violating one is shown"),
-                  "good" if opt.feasible else "bad"))
+    items.append(("outcome", _outcome(opt, br), "good" if opt.feasible and (
+        br is None or br.met) else "bad"))
     if opt.feasibility is not None:
         f = opt.feasibility
-        items.append(("feasibility stage", ("feasible" if f.feasible else "infeasible")
-                      + (f"; binding: {', '.join(f.binding)}" if f.binding else ""),
+        items.append(("feasibility stage", "feasible" if f.feasible else
+                      f"infeasible; binding at its best point: {', '.join(f.binding)}",
                       "good" if f.feasible else "bad"))
-    br = results.build_ready
+    active = _active_limits(opt, br)
+    items.append(("active limits of the delivered design", active[0], active[1]))
     if br is None:
         items.append(("next step", next_step(opt), "" if opt.feasible else "warn"))
     else:
@@ -149,11 +260,27 @@ def summary(results: StudyResults, verdict: tuple[str, str]) -> report.Section:
         meaning = RESPONSE_DESCRIPTIONS.get(worst.name, worst.expression)
         items.append(("worst constraint margin", f"{worst.name} {worst.margin:+.4f} "
                       f"{worst.unit}, {met} ({meaning})", "good" if worst.satisfied else "bad"))
-    bound = opt.variables_on_bound
-    items.append(("variables on a bound", ", ".join(f"{v.name} ({v.bound})" for v in bound)
-                  or "none", "warn" if bound else ""))
-    items.append(("verification", verdict[0], verdict[1]))
-    blocks: list[Any] = [report.Text(opt.decision, "good" if opt.feasible else "bad"),
+    if br is not None:
+        near_box = br.designs["delivered"].on_bound
+        items.append((f"coordinates within {NEAR_BOX_MM:g} mm of the ±box",
+                      f"{len(near_box)} of {len(br.variables)}"
+                      + (f": {', '.join(near_box)}" if near_box else ""),
+                      "warn" if near_box else ""))
+    else:
+        bound = opt.variables_on_bound
+        items.append(("variables on a bound", ", ".join(f"{v.name} ({v.bound})"
+                                                         for v in bound) or "none",
+                      "warn" if bound else ""))
+    items.append(("solver check", verdict[0], verdict[1]))
+    if results.settings.corner_preset == "lunar-rover":
+        items.append(("baseline", "the source study's hardpoint table (its Table 2) under exact "
+                      "kinematics; it does not reproduce the source's published toe curve "
+                      "(toe +9.74 deg at −120 mm against about +1.7 published; see "
+                      "Verification)", "warn"))
+    blocks: list[Any] = [report.Text(_headline(results), "good" if opt.feasible and (
+                             br is None or br.met) else "bad"),
+                         report.Text(f"How it was chosen: {opt.decision}"),
+                         *side_effect_blocks(results),
                          report.Facts(items),
                          report.Text("Design shown: "
                                      + ("the build-ready design" if br is not None else
@@ -595,8 +722,9 @@ def verification(designs: Sequence[Design], png_dir: Path) -> Verification:
     worked_diff = worked - WORKED_EXAMPLE["expected_nmm"]
     ok = (worst_res <= RESIDUAL_OK_MM and worst_agree <= AGREEMENT_OK_DEG
           and abs(worked_diff) <= WORKED_OK_NMM)
-    verdict = ((f"verified: residuals ≤ {worst_res:.0e} mm, independent solver agrees to "
-                f"{worst_agree:.0e} deg, worked example {worked:.2f} N·mm"), "good") if ok else (
+    verdict = ((f"the exact solver agrees with an independent least-squares solver to "
+                f"{worst_agree:.0e} deg; link residuals ≤ {worst_res:.0e} mm; the brush "
+                f"model's worked example gives {worked:.2f} N·mm"), "good") if ok else (
         (f"CHECK: residual {worst_res:.1e} mm, solver agreement {worst_agree:.1e} deg, "
          f"worked example {worked:.3f} N·mm"), "bad")
     comparison = compare_with_published()
@@ -697,6 +825,22 @@ def _pareto_margins(pareto: pd.DataFrame, opt: Optimisation) -> pd.DataFrame:
     return pd.DataFrame(cols)
 
 
+def distinct_rows(table: pd.DataFrame, formats: dict[str, str]) -> tuple[pd.DataFrame, int]:
+    """The rows of a Pareto table that differ in what is shown (every column but
+    ``design``, as formatted), the chosen design first among its equals; and how many were
+    left out."""
+    shown = [c for c in table.columns if c != "design"]
+
+    def key(row: pd.Series) -> tuple[str, ...]:
+        return tuple(formats.get(c, "{}").format(row[c]) if isinstance(row[c], float)
+                     else str(row[c]) for c in shown if c != "chosen")
+
+    order = table.sort_values("chosen", ascending=False, kind="stable")
+    keys = order.apply(key, axis=1)
+    keep = order[~keys.duplicated()].sort_index()
+    return keep, len(table) - len(keep)
+
+
 def optimisation(results: StudyResults, png_dir: Path) -> report.Section:
     from hardpoint.plotting.optimize import pareto_points_figure
 
@@ -735,8 +879,13 @@ def optimisation(results: StudyResults, png_dir: Path) -> report.Section:
                                           "chosen"]], margins], axis=1)
         fmt = {c: "{:+.4f}" for c in margins.columns}
         fmt.update({f1c: "{:.4f}", f2c: "{:.4f}", "violation": "{:.4g}", "design": "{:d}"})
-        blocks.append(report.table("Pareto set: objectives and signed constraint margins",
-                                   summary_cols, sortable=True, formats=fmt,
+        shown, dropped = distinct_rows(summary_cols, fmt)
+        caption = "Pareto set: objectives and signed constraint margins"
+        if dropped:
+            caption += (f" ({dropped} designs that differ from one shown here only beyond the "
+                        "digits shown are left out; every design is in pareto.csv)")
+        blocks.append(report.table(caption, shown, sortable=True, formats=fmt,
+                                   row_css=["good" if c else "" for c in shown["chosen"]],
                                    table_id=f"pareto-{stage}"))
         coord_cols = ["design", *[c for c in pareto.columns if "." in c
                                   and c.split(".")[0] in POINTS]]
@@ -895,7 +1044,7 @@ def drive_wear_facts(doc: DriveWearReport) -> list[tuple[str, str, str]]:
         css = "" if before is None or after is None else ("good" if after <= before else "bad")
         items.append((f"{name} (drive, mean of {len(doc.settings.seeds)} seeds)",
                       f"{_g(before, '.4g')} → {_g(after, '.4g')} {unit}, "
-                      f"{'–' if change is None else f'{change:+.1f} %'}", css))
+                      f"{pct_text(change)}", css))
     return items
 
 
