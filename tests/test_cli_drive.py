@@ -50,11 +50,17 @@ def test_drive_writes_json_csv_and_figures(tmp_path: Path,
 
 
 @pytest.mark.slow
-def test_drive_compare_on_the_same_terrain(tmp_path: Path) -> None:
+def test_drive_compare_on_the_same_terrain(tmp_path: Path, capsys) -> None:
     assert main(["drive", "--preset", "lunar-rover", "--distance-km", "0.1", "--no-craters",
                  "--compare", "lunar-rover-published-opt", "--tyre-damping", "200",
                  "--out", str(tmp_path)]) == 0
+    printed = capsys.readouterr().out
     data = json.loads((tmp_path / "drive.json").read_text())
+    # one table, a column per corner and the change, as in drive.json; dlc explained
+    a, b = data["weighted_wear_nmm"], data["compare"]["weighted_wear_nmm"]
+    line = next(x for x in printed.splitlines() if x.strip().startswith("weighted_wear_nmm"))
+    assert f"{100 * (b - a) / a:+.1f} % ({'less' if b < a else 'more'})" in line
+    assert "dlc: dynamic load coefficient" in printed
     cmp = data["compare"]
     assert cmp["corner"] == "lunar-rover-published-opt"
     for key in REQUIRED:

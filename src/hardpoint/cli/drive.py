@@ -9,6 +9,7 @@ import sys
 from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING
 
+from hardpoint.change import change_text
 from hardpoint.cli.common import add_corner_args, add_out_arg
 from hardpoint.cli.executor_args import add_executor_args
 from hardpoint.defaults import (
@@ -29,6 +30,9 @@ if TYPE_CHECKING:
 
 PROGRESS_MIN_S = 60.0
 """Show a progress bar for drives longer than this much simulated time, s."""
+
+ABBREVIATIONS = ("dlc", "dlc_in_contact")
+"""Metrics whose name is an abbreviation: explained under the table."""
 
 SHOWN = ("contact_loss_fraction", "liftoffs_per_km", "longest_airborne_m", "dlc",
          "dlc_in_contact", "peak_load_n", "mean_tyre_load_n", "mean_load_in_contact_n",
@@ -198,11 +202,26 @@ def show(done: DriveRun, options: DriveOptions) -> None:
     print("  assumptions:")
     for line in report.settings["assumptions"][:6]:
         print(f"    - {line}")
+    results = [d.results() for d in done.drives]
+    width = max(12, *(len(label) for label in done.labels))
+    head = f"    {'':<26}" + "".join(f" {label:>{width}}" for label in done.labels)
+    if len(results) > 1:
+        head += f" {'change':>16}"
+    print(head)
+    for k in SHOWN:
+        row = f"    {k:<26}" + "".join(f" {r[k]:>{width}.6g}" for r in results)
+        if len(results) > 1:
+            row += f" {change_text(results[0][k], results[-1][k]):>16}"
+        print(row)
+    if len(results) > 1:
+        print(f"    change: {done.labels[-1]} against {done.labels[0]}, "
+              "100 (after/before - 1)")
+    from hardpoint.drive.simulation import METRICS
+
+    for k in ABBREVIATIONS:  # the names that do not explain themselves
+        if k in SHOWN:
+            print(f"    {k}: {METRICS[k]}")
     for d, label in zip(done.drives, done.labels, strict=True):
-        r = d.results()
-        print(f"  {label}:")
-        for k in SHOWN:
-            print(f"    {k:<26} {r[k]:.6g}")
         for w in d.warnings():
             print(f"  warning ({label}): {w}")
     print(f"wrote {done.files[0]}, drive.csv ({done.csv_rows} rows), profile.png, psd.png, "

@@ -195,12 +195,15 @@ class _Bar:
         self.progress = Reporter("NSGA-II", total, enabled=enabled)
 
     def __call__(self, record: GenerationRecord) -> None:
-        if record.n_feasible:
-            best = " ".join(f"f{j + 1} {v:.3f}" for j, v in enumerate(record.best_f))
-            status = f"feasible {record.n_feasible}, best {best}"
-        else:
-            status = f"no feasible yet, violation {record.min_cv:.3g}"
-        self.progress.update(record.n_gen, status)
+        self.progress.update(record.n_gen, generation_status(record))
+
+
+def generation_status(record: GenerationRecord) -> str:
+    """The state of an NSGA-II run in a few words: feasible designs and best objectives."""
+    if record.n_feasible:
+        best = " ".join(f"f{j + 1} {v:.3f}" for j, v in enumerate(record.best_f))
+        return f"feasible {record.n_feasible}, best {best}"
+    return f"no feasible yet, violation {record.min_cv:.3g}"
 
 
 def run(args: argparse.Namespace) -> int:

@@ -155,6 +155,7 @@ class Heartbeat:
     def __init__(self, label: str, *, stream: TextIO | None = None,
                  interval_s: float = PLAIN_INTERVAL_S) -> None:
         self.terminal = sys.stderr.isatty() and stream is None
+        self.label = label
         self._plain = None if self.terminal else _Plain(label, None, stream or sys.stderr,
                                                        interval_s)
         self._status: Status | None = None
@@ -169,6 +170,13 @@ class Heartbeat:
         elif self._status is not None:
             self._status.start()
         return self
+
+    def update(self, status: str) -> None:
+        """Say what the work is at (e.g. the generation and the best objectives)."""
+        if self._plain is not None:
+            self._plain.status = status
+        elif self._status is not None:
+            self._status.update(f"{self.label} … {status}")
 
     def stop(self) -> None:
         if self._plain is not None:

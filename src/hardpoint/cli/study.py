@@ -16,6 +16,7 @@ from hardpoint.names import PRESETS
 
 if TYPE_CHECKING:
     from hardpoint.io.study_file import StudySettings
+    from hardpoint.optim.nsga2 import GenerationRecord
     from hardpoint.pipeline.study import Stage
 
 DEFAULT_OUT = "out/study"
@@ -87,9 +88,33 @@ def _show_stage(stage: Stage, done: Any, seconds: float) -> None:
     elif stage.folder == "analyses":
         summary = done.summary
         print(f"standard analyses of {', '.join(summary.labels)}: {len(done.files)} files")
-        for label, skipped in summary.skipped.items():
-            for name, reason in skipped.items():
-                print(f"  {label} {name} skipped: {reason}")
+        for line in skipped_lines(summary.skipped):
+            print(f"  {line}")
+
+
+def skipped_lines(skipped: dict[str, dict[str, str]]) -> list[str]:
+    """One line per missing input, naming every analysis of every design it skips.
+
+    >>> why = "corner c: vehicle.wheelbase_mm = None: missing: the {} analysis needs it"
+    >>> skipped_lines({"baseline": {"steer": why.format("steer"), "anti": why.format("anti")},
+    ...                "chosen": {"steer": why.format("steer")}})
+    ['skipped steer, anti (baseline, chosen): vehicle.wheelbase_mm is missing from the corner file']
+    """
+    import re
+
+    groups: dict[str, tuple[list[str], list[str]]] = {}
+    for label, reasons in skipped.items():
+        for name, reason in reasons.items():
+            m = re.search(r"(vehicle\.\w+) = None: missing", reason)
+            key = (f"{m.group(1)} is missing from the corner file" if m else
+                   reason.split(": ", 1)[-1])
+            names, labels = groups.setdefault(key, ([], []))
+            if name not in names:
+                names.append(name)
+            if label not in labels:
+                labels.append(label)
+    return [f"skipped {', '.join(n)} ({', '.join(lb)}): {key}"
+            for key, (n, lb) in groups.items()]
 
 
 def run(args: argparse.Namespace) -> int:
@@ -126,6 +151,12 @@ def run(args: argparse.Namespace) -> int:
         console.rule(f"[bold]study {k}/{n}: {stage.title}")
         beat.append(Heartbeat(f"study {k}/{n}: {stage.title}").start())
 
+    from hardpoint.cli.optimize import generation_status
+
+    def on_generation(record: GenerationRecord) -> None:
+        for b in beat:
+            b.update(f"generation {record.n_gen}, {generation_status(record)}")
+
     def on_done(k: int, n: int, stage: Stage, done: Any, seconds: float) -> None:
         while beat:
             beat.pop().stop()
@@ -141,7 +172,8 @@ def run(args: argparse.Namespace) -> int:
             finished = run_study(settings, args.out, resume=args.resume,
                                  trust_checkpoint=args.trust_checkpoint, log=print,
                                  on_stage=on_stage, on_done=on_done, executor=executor,
-                                 figure_workers=args.figure_workers)
+                                 figure_workers=args.figure_workers,
+                                 on_generation=on_generation)
     finally:
         while beat:
             beat.pop().stop()

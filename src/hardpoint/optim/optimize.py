@@ -901,10 +901,14 @@ def optimize(
                         make_g(space), space.lower_mm, space.upper_mm,
                         g_names=model_g_names, variables=space.variables,
                         x0=best, starts=1, seed=seed)
+                    # the stage's own starts (as configured); the one start from the
+                    # polished design on the final variables is said in the notes
                     feasibility = replace(
-                        again, starts=first.starts + again.starts,
+                        again, starts=first.starts,
                         evaluations=first.evaluations + again.evaluations,
                         elapsed_s=first.elapsed_s + again.elapsed_s)
+                    notes.append("the feasibility stage ran once more, from the polished "
+                                 f"design on the final {space.n_variables} variables")
             anchors = problem.anchors(space, starts)
         initial = np.vstack([anchors, feasibility.feasible_X, feasibility.best_x[None],
                              space.baseline_mm[None]])

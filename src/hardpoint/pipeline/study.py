@@ -45,7 +45,7 @@ from hardpoint.optim.constraints import (
     configured,
     used_responses,
 )
-from hardpoint.optim.nsga2 import find_checkpoint
+from hardpoint.optim.nsga2 import GenerationRecord, find_checkpoint
 from hardpoint.optim.robust import RobustSettings
 from hardpoint.optim.robust_report import BASELINE, NOMINAL_OPTIMUM, ROBUST_OPTIMUM
 from hardpoint.pipeline.analyses import run_analyses
@@ -203,7 +203,8 @@ def study_stages(settings: StudySettings, out: str | Path, *, resume: bool = Fal
 
 
 def _run_stage(stage: Stage, settings: StudySettings, out: Path, log: Log,
-               executor: Executor | None) -> Any:
+               executor: Executor | None,
+               on_generation: Callable[[GenerationRecord], None] | None = None) -> Any:
     corner = settings.corner()
     folder = out / stage.folder
     o = stage.options
@@ -230,7 +231,8 @@ def _run_stage(stage: Stage, settings: StudySettings, out: Path, log: Log,
         return run_sensitivity(corner, o, folder, executor=executor)
     if isinstance(o, FitOptions):
         return run_fit(corner, o, folder, log=log, executor=executor)
-    return run_optimize(corner, o, folder, log=log, executor=executor)
+    return run_optimize(corner, o, folder, log=log, executor=executor,
+                        on_generation=on_generation)
 
 
 def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
@@ -238,7 +240,8 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
               on_stage: Callable[[int, int, Stage], None] | None = None,
               on_done: Callable[[int, int, Stage, Any, float], None] | None = None,
               executor: Executor | None = None,
-              figure_workers: int = 0) -> StudyRun:
+              figure_workers: int = 0,
+              on_generation: Callable[[GenerationRecord], None] | None = None) -> StudyRun:
     """Run every stage of the study into ``out`` and write ``out/report.html``.
 
     Parameters
@@ -260,6 +263,9 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
         Where the batches run: the sensitivity runs, the response-surface samples, the
         robust search's populations and the comparison, the drive's seeds (default: here;
         the numbers are the same on any executor).
+    on_generation : callable, optional
+        Called after every NSGA-II generation of the optimisation stages (a progress line),
+        with generations counted over the restarts of one stage.
     figure_workers : int
         Processes that draw and write the PNG figures while the stages compute
         (:class:`~hardpoint.plotting.background.FigurePool`; the same files); 0 (the
@@ -278,16 +284,19 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
     folder.mkdir(parents=True, exist_ok=True)
     stages = study_stages(settings, folder, resume=resume, trust_checkpoint=trust_checkpoint)
     if figure_workers == 0:
-        return _run_stages(settings, folder, stages, log, on_stage, on_done, executor)
+        return _run_stages(settings, folder, stages, log, on_stage, on_done, executor,
+                           on_generation)
     with FigurePool(figure_workers) as pool:
-        run = _run_stages(settings, folder, stages, log, on_stage, on_done, executor)
+        run = _run_stages(settings, folder, stages, log, on_stage, on_done, executor,
+                          on_generation)
     return dataclasses.replace(run, figures=pool.figures, figure_cpu_s=pool.worker_cpu_s)
 
 
 def _run_stages(settings: StudySettings, folder: Path, stages: Sequence[Stage], log: Log,
                 on_stage: Callable[[int, int, Stage], None] | None,
                 on_done: Callable[[int, int, Stage, Any, float], None] | None,
-                executor: Executor | None) -> StudyRun:
+                executor: Executor | None,
+                on_generation: Callable[[GenerationRecord], None] | None = None) -> StudyRun:
     from hardpoint.report.study_report import write_report
 
     n = len(stages) + 1
@@ -299,7 +308,8 @@ def _run_stages(settings: StudySettings, folder: Path, stages: Sequence[Stage], 
             on_stage(k, n, stage)
         t0 = time.perf_counter()
         try:
-            runs[stage.folder] = _run_stage(stage, settings, folder, log, executor)
+            runs[stage.folder] = _run_stage(stage, settings, folder, log, executor,
+                                            on_generation)
         except HardpointError as exc:
             raise HardpointError(f"stage {k}/{n} ({stage.title}): {exc}") from exc
         seconds = time.perf_counter() - t0
