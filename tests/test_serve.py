@@ -313,6 +313,9 @@ def test_upload_round_trip_and_refusals():
     with pytest.raises(InputError, match="unknown corner file type"):
         corner_from_upload(b"x", "corner.exe")
     with pytest.raises(InputError, match="not UTF-8"):
+        corner_from_upload(b"a = \xff\x80", "c.toml")
+    # (\xff\xfe alone is the byte-order mark of UTF-16, which the readers name since io-hardening)
+    with pytest.raises(InputError, match="UTF-16 LE text; save it as UTF-8"):
         corner_from_upload(b"\xff\xfe", "c.toml")
     with pytest.raises(InputError) as info:
         corner_from_upload(preset_text("lunar-rover").replace("130.02", '"a"').encode(),
