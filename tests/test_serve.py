@@ -77,6 +77,95 @@ def test_history_is_capped():
     assert state.corner.coordinate("lca_outer.z") == pytest.approx(130.0 + 0.01 * 210)
 
 
+OPT = load_preset("lunar-rover-published-opt")
+
+
+def test_an_upload_changes_the_current_design_only_and_undo_takes_it_back():
+    edited = st.push(st.initial(ROVER), moved("lca_outer.z", 2.0).points)
+    loaded = st.load(edited, OPT)
+    assert loaded.baseline == ROVER  # name, points and data of the baseline stay
+    np.testing.assert_array_equal(loaded.points, OPT.points)
+    assert loaded.name == OPT.name and loaded.corner.name == OPT.name
+    assert loaded.can_undo
+    back = st.undo(loaded)
+    np.testing.assert_array_equal(back.points, edited.points)
+    assert back.name == "lunar-rover" and back.baseline == ROVER
+    again = st.from_json(st.to_json(loaded))
+    assert again == loaded
+
+
+def test_an_upload_recording_a_baseline_sets_both_in_one_step():
+    chosen = OPT.with_baseline(moved("uca_outer.z", -3.0).with_points(
+        moved("uca_outer.z", -3.0).points, name="older"))
+    state = st.push(st.initial(ROVER), moved("tierod_inner.z", 1.0).points)
+    loaded = st.load(state, chosen)
+    assert loaded.baseline.name == "older"
+    np.testing.assert_array_equal(loaded.baseline.points, moved("uca_outer.z", -3.0).points)
+    assert loaded.baseline.baseline_points is None
+    np.testing.assert_array_equal(loaded.points, OPT.points)
+    assert loaded.index == state.index + 1
+    back = st.undo(loaded)  # one step takes both back
+    assert back.baseline == ROVER
+    np.testing.assert_array_equal(back.points, state.points)
+    assert st.redo(back) == loaded
+    assert st.from_json(st.to_json(loaded)) == loaded
+    # a file recording its baseline opened on the command line starts the same way
+    opened = st.initial(chosen)
+    assert opened.baseline == loaded.baseline and opened.name == OPT.name
+    assert not opened.can_undo
+
+
+def test_make_baseline_is_one_undoable_step():
+    state = st.load(st.initial(ROVER), OPT)
+    made = st.make_baseline(state)
+    assert made.baseline.name == OPT.name
+    np.testing.assert_array_equal(made.baseline.points, OPT.points)
+    assert made.baseline.tyre == ROVER.tyre  # the design's data were the baseline's
+    np.testing.assert_array_equal(made.points, OPT.points)
+    assert st.make_baseline(made) == made  # already the baseline: nothing added
+    back = st.undo(made)
+    assert back.baseline == ROVER and back.name == state.name and back.can_redo
+    np.testing.assert_array_equal(back.points, state.points)
+    # an entry's range is now measured from the new baseline
+    far = OPT.coordinate("lca_outer.z") + 19.0
+    st.check_entry(made, "lca_outer.z", str(far))
+    with pytest.raises(InputError, match=r"outside the baseline 128\.8"):
+        st.check_entry(made, "lca_outer.z", str(far + 2.0))
+
+
+def test_the_baselines_of_the_history_are_capped_and_unused_ones_dropped():
+    state = st.initial(ROVER)
+    for k in range(st.MAX_BASELINES + 5):
+        state = st.make_baseline(st.push(state, moved("lca_outer.z", 0.1 * (k + 1)).points))
+    assert len(state.baselines) == st.MAX_BASELINES
+    assert len(set(state.bases)) == st.MAX_BASELINES
+    assert state.baseline.coordinate("lca_outer.z") == pytest.approx(130.02 + 0.1 * 21)
+    back = st.from_json(st.to_json(state))
+    assert back == state
+    # a new edit after undoing drops the redo branch and the baselines only it used
+    undone = st.undo(st.undo(st.undo(state)))
+    edited = st.push(undone, moved("lca_front.x", 1.0).points)
+    assert len(edited.history) == undone.index + 2
+    assert set(edited.bases) == set(range(len(edited.baselines)))
+
+
+def test_the_baselines_km_and_scrub_margins_are_full_and_the_uploads_measured_from_it():
+    state = st.load(st.initial(ROVER), OPT)
+    ev = evaluate(state.baseline, state.points)
+    base = {r.name: r for r in ev.constraints[0]}
+    cur = {r.name: r for r in ev.constraints[1]}
+    assert base["Km"].value == 0.0 and base["Km"].margin == pytest.approx(1.0)
+    assert base["scrub_change_max_mm"].value == 0.0
+    assert base["scrub_change_max_mm"].margin == pytest.approx(8.0)
+    assert cur["Km"].value == pytest.approx(baseline_kpi_deg(OPT) - baseline_kpi_deg(ROVER),
+                                            abs=1e-12)
+    assert cur["Km"].value != 0.0
+    want_scrub = float(np.max(np.abs(sweep(OPT).scrub_radius_mm
+                                     - sweep(ROVER).scrub_radius_mm)))
+    assert cur["scrub_change_max_mm"].value == pytest.approx(want_scrub, rel=1e-9)
+    assert cur["scrub_change_max_mm"].value > 0.0
+
+
 @settings(max_examples=80, deadline=None)
 @given(hs.recursive(hs.none() | hs.booleans() | hs.floats() | hs.integers() | hs.text(),
                     lambda inner: hs.lists(inner, max_size=5)
@@ -87,9 +176,11 @@ def test_from_json_refuses_anything_else(data):
 
 
 @pytest.mark.parametrize("change", [
-    {"version": 2}, {"index": 1}, {"index": -1}, {"index": True}, {"history": []},
-    {"history": [[0.0] * 32]}, {"history": [[float("nan")] * 33]}, {"baseline": "x = 1"},
-    {"baseline": 7}, {"extra": 1},
+    {"version": 1}, {"version": 3}, {"index": 1}, {"index": -1}, {"index": True},
+    {"history": []}, {"history": [[0.0] * 32]}, {"history": [[float("nan")] * 33]},
+    {"baselines": ["x = 1"]}, {"baselines": [7]}, {"baselines": []}, {"baseline": "x = 1"},
+    {"baselines": [preset_text("lunar-rover")] * 2}, {"bases": [1]}, {"bases": [True]},
+    {"bases": []}, {"names": []}, {"names": [7]}, {"names": ["a\x00b"]}, {"extra": 1},
 ])
 def test_from_json_refuses_a_tampered_state(change):
     data = {**st.to_json(st.initial(ROVER)), **change}

@@ -183,13 +183,76 @@ def test_upload_reads_the_content_never_the_path(http, deps, tmp_path):
     out = edit(http, deps, st.initial(ROVER), None, None, trigger="upload.contents",
                upload=(contents, str(decoy)))
     loaded = st.from_json(out["state"]["data"])
-    assert loaded.baseline.name == "lunar-rover-published-opt"
+    # the file is the current design; the baseline stays (the file records none)
+    assert loaded.name == "lunar-rover-published-opt"
+    assert loaded.baseline == ROVER
     np.testing.assert_array_equal(loaded.points, parse(
         __import__("tomllib").loads(text), "x").points)
     assert out["loaded"]["data"] == 1
     assert out["corner-name"]["children"] == "lunar-rover-published-opt"
+    assert out["baseline-name"]["children"] == "lunar-rover"
+    assert out["undo"]["disabled"] is False
     page = render(http, deps, out["design"]["data"], loaded=1, drawn=0)
     assert "data" in page["alignment"]["figure"]  # a new corner gets whole new figures
+
+
+def _contents(text: str) -> str:
+    return "data:;base64," + base64.b64encode(text.encode()).decode()
+
+
+def test_upload_then_make_baseline_each_one_undoable_step(http, deps):
+    opt = load_preset("lunar-rover-published-opt")
+    start = st.from_json(edit(http, deps, st.initial(ROVER), "lca_outer.z", "131")
+                         ["state"]["data"])
+    out = edit(http, deps, start, None, None, trigger="upload.contents",
+               upload=(_contents(corner_to_text(opt, "toml")), "opt.toml"))
+    loaded = st.from_json(out["state"]["data"])
+    assert loaded.baseline == ROVER and loaded.name == opt.name
+    message = out["upload-message"]["children"]["props"]["children"]
+    assert "as the current design; the baseline stays lunar-rover" in message
+    # the baseline's Km and scrub guard are 0 with their whole margin; the upload's are
+    # measured against the baseline
+    page = render(http, deps, out["design"]["data"], loaded=1, drawn=0)
+    km, scrub = (rows(page["constraints"]["children"])[f"constraint-{n}"]["children"]
+                 for n in ("Km", "scrub_change_max_mm"))
+    assert [c["props"]["children"] for c in km[2:5]] == [
+        "0.0000 deg", f"{baseline_kpi_deg(opt) - baseline_kpi_deg(ROVER):.4f} deg",
+        f"{1 - abs(baseline_kpi_deg(opt) - baseline_kpi_deg(ROVER)):.4f} deg"]
+    assert scrub[2]["props"]["children"] == "0.0000 mm"
+    assert scrub[3]["props"]["children"] != "0.0000 mm"
+    undone = st.from_json(edit(http, deps, loaded, None, None, trigger="undo.n_clicks")
+                          ["state"]["data"])
+    np.testing.assert_array_equal(undone.points, start.points)
+
+    made_out = edit(http, deps, loaded, None, None, trigger="make-baseline.n_clicks")
+    made = st.from_json(made_out["state"]["data"])
+    assert made.baseline.name == opt.name
+    np.testing.assert_array_equal(made.baseline.points, opt.points)
+    assert made_out["baseline-name"]["children"] == opt.name
+    assert made_out["loaded"]["data"] == 1  # a new baseline: whole new figures
+    assert made_out["undo"]["disabled"] is False
+    assert "is now the baseline" in made_out["upload-message"]["children"]["props"]["children"]
+    back_out = edit(http, deps, made, None, None, trigger="undo.n_clicks", loaded=1)
+    back = st.from_json(back_out["state"]["data"])
+    assert back.baseline == ROVER and back_out["baseline-name"]["children"] == "lunar-rover"
+    assert back_out["loaded"]["data"] == 2
+
+
+def test_upload_of_a_file_recording_its_baseline_uses_that_baseline(http, deps):
+    older = ROVER.moved({"uca_outer.z": 552.0}, name="older-rover")
+    chosen = load_preset("lunar-rover-published-opt").with_baseline(older)
+    out = edit(http, deps, st.initial(ROVER), None, None, trigger="upload.contents",
+               upload=(_contents(corner_to_text(chosen, "toml")), "chosen.toml"))
+    loaded = st.from_json(out["state"]["data"])
+    assert loaded.baseline.name == "older-rover"
+    np.testing.assert_array_equal(loaded.baseline.points, older.points)
+    np.testing.assert_array_equal(loaded.points, chosen.points)
+    message = out["upload-message"]["children"]["props"]["children"]
+    assert "records the baseline it was made from, older-rover, which is now the baseline" in (
+        message)
+    back = st.undo(loaded)
+    assert back.baseline == ROVER
+    np.testing.assert_array_equal(back.points, ROVER.points)
 
 
 @pytest.mark.parametrize(("payload", "name", "message"), [
@@ -230,10 +293,11 @@ def test_upload_of_an_adams_file(http, deps):
     out = edit(http, deps, st.initial(ROVER), None, None, trigger="upload.contents",
                upload=(contents, "front_left.sub"))
     loaded = st.from_json(out["state"]["data"])
-    np.testing.assert_array_equal(loaded.baseline.points, opt.points)
-    assert loaded.baseline.name == "front_left"
+    np.testing.assert_array_equal(loaded.points, opt.points)
+    assert loaded.name == "front_left"
+    assert loaded.baseline == ROVER  # the upload changes the current design only
     # data the .sub file does not hold comes from the corner that was open
-    assert loaded.baseline.tyre == ROVER.tyre
+    assert loaded.corner.tyre == ROVER.tyre
 
 
 def test_an_unassemblable_design_renders_with_its_reason(http, deps):

@@ -104,22 +104,29 @@ def _hardpoint_table(corner: Corner) -> html.Table:
 
 def _layout(corner: Corner, range_mm: float) -> html.Div:
     travel = DEFAULT_TRAVEL_MM
+    start = st.initial(corner)
     formats = ", ".join(UPLOAD_SUFFIXES)
     save_buttons = [html.Button(f"Save {SAVE_LABELS.get(fmt, fmt)}",
                                 id={"type": "save", "fmt": fmt})
                     for fmt in DOWNLOAD_FORMATS]
     return html.Div([
-        dcc.Store(id="state", data=st.to_json(st.initial(corner))),
-        dcc.Store(id="design", data=st.design_json(st.initial(corner))),
+        dcc.Store(id="state", data=st.to_json(start)),
+        dcc.Store(id="design", data=st.design_json(start)),
         dcc.Store(id="loaded", data=0),
         dcc.Store(id="drawn", data=-1),
         dcc.Store(id="drawn3d", data=-1),
         dcc.Download(id="download"),
-        html.H1(["hardpoint serve: ", html.Span(corner.name, id="corner-name")]),
+        html.H1(["hardpoint serve: ", html.Span(start.name, id="corner-name"),
+                 html.Span([" against the baseline ",
+                            html.Span(start.baseline.name, id="baseline-name")],
+                           className="against")]),
         html.Div(id="status", className="status"),
         html.Div([
             html.Button("Undo", id="undo"), html.Button("Redo", id="redo"),
             html.Button("Reset to baseline", id="reset"),
+            html.Button("Make this the baseline", id="make-baseline",
+                        title="measure Km and the scrub guard against the current design "
+                              "from now on (Undo takes it back)"),
             dcc.Upload(html.Button(f"Load corner file ({formats})"), id="upload",
                        max_size=MAX_UPLOAD_BYTES, multiple=False, className="upload"),
             *save_buttons,
@@ -130,7 +137,7 @@ def _layout(corner: Corner, range_mm: float) -> html.Div:
                 html.H2("Hardpoints"),
                 html.P(f"Type a coordinate and press Enter; each may move up to "
                        f"±{range_mm:g} mm from its baseline.", className="hint"),
-                _hardpoint_table(corner),
+                _hardpoint_table(start.corner),
                 html.Div(id="entry-message", className="message"),
                 html.H2("Design variables"),
                 dcc.Dropdown(id="dv-select", options=list(DESIGN_VARIABLES),
@@ -254,8 +261,8 @@ def _load_state(data: object) -> st.EditState:
         raise BadRequest(f"invalid page state: {exc}") from None
 
 
-def _sent_design(data: object) -> tuple[Corner, np.ndarray]:
-    """The baseline and the points of the design the page sent (a bad one: 400)."""
+def _sent_design(data: object) -> tuple[Corner, np.ndarray, str]:
+    """The baseline, points and name of the design the page sent (a bad one: 400)."""
     try:
         return st.design_from_json(data)
     except st.InvalidState as exc:
@@ -390,6 +397,7 @@ def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
         Output("entry-message", "children"),
         Output("upload-message", "children"),
         Output("corner-name", "children"),
+        Output("baseline-name", "children"),
         Output("undo", "disabled"),
         Output("redo", "disabled"),
         Input({"type": "coord", "var": ALL}, "value"),
@@ -397,13 +405,15 @@ def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
         Input("undo", "n_clicks"),
         Input("redo", "n_clicks"),
         Input("reset", "n_clicks"),
+        Input("make-baseline", "n_clicks"),
         Input("upload", "contents"),
         State("upload", "filename"),
         State("state", "data"),
         State("loaded", "data"),
     )
     def _edit(coord_values: list[Any], dv_values: list[Any], _undo: Any, _redo: Any,
-              _reset: Any, upload: Any, filename: Any, data: Any, loaded: Any) -> tuple[Any, ...]:
+              _reset: Any, _make_baseline: Any, upload: Any, filename: Any, data: Any,
+              loaded: Any) -> tuple[Any, ...]:
         state = before = _load_state(data)
         trigger = ctx.triggered_id
         entry_msg: Any = ""
@@ -417,10 +427,15 @@ def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
             state = st.redo(state)
         elif trigger == "reset":
             state = st.reset(state)
+        elif trigger == "make-baseline":
+            state = st.make_baseline(state)
+            upload_msg = html.Span(
+                f"{state.name} is now the baseline: Km and the scrub guard are measured "
+                "against it (Undo takes this back)." if state != before else
+                f"{state.name} is the baseline already.", className="good",
+                id="baseline-message")
         elif trigger == "upload":
-            state, upload_msg, loaded_ok = _upload(state, upload, filename)
-            if loaded_ok:
-                new_loaded = (loaded if isinstance(loaded, int) else 0) + 1
+            state, upload_msg = _upload(state, upload, filename)
         elif isinstance(trigger, dict) and trigger.get("type") in ("coord", "dv"):
             variable = trigger.get("var")
             if variable not in (DESIGN_VARIABLES if trigger["type"] == "dv" else _FLAT_INDEX):
@@ -444,19 +459,21 @@ def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
             if var not in DESIGN_VARIABLES:
                 raise BadRequest("unknown design variable")
             dv_out.append(current.coordinate(var))
+        if state.baseline != before.baseline or (trigger == "upload" and state != before):
+            # a new baseline (or a loaded file): whole new figures and sliders
+            new_loaded = (loaded if isinstance(loaded, int) else 0) + 1
         # the first call (page load) must send the state: the figures wait for it
-        unchanged = (trigger is not None and state.history == before.history
-                     and state.index == before.index and state.baseline is before.baseline)
+        unchanged = trigger is not None and state == before
         if unchanged:
             stored: Any = dash.no_update
             design: Any = dash.no_update
         else:
             stored, design = st.to_json(state), st.design_json(state)
         return (stored, design, new_loaded, values, classes, dv_out, entry_msg, upload_msg,
-                state.baseline.name, not state.can_undo, not state.can_redo)
+                state.name, state.baseline.name, not state.can_undo, not state.can_redo)
 
     def _upload(state: st.EditState, contents: Any, filename: Any
-                ) -> tuple[st.EditState, Any, bool]:
+                ) -> tuple[st.EditState, Any]:
         if not isinstance(contents, str) or not isinstance(filename, str):
             raise BadRequest("upload needs contents and filename")
         _, _, encoded = contents.partition(",")
@@ -467,10 +484,29 @@ def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
         try:
             corner, notes = corner_from_upload(raw, filename, defaults=state.baseline)
         except InputError as exc:
-            return state, html.Span(str(exc), className="bad", id="upload-error"), False
-        msg = html.Span(" ".join((f"loaded {corner.name} from {base_name(filename)}.", *notes)),
-                        className="good", id="upload-ok")
-        return st.initial(corner), msg, True
+            return state, html.Span(str(exc), className="bad", id="upload-error")
+        new = st.load(state, corner)
+        parts = [f"loaded {corner.name} from {base_name(filename)} as the current design"]
+        if corner.baseline_points is not None:
+            parts[0] += (f"; the file records the baseline it was made from, {new.baseline.name}, "
+                         "which is now the baseline (Undo takes both back).")
+        else:
+            parts[0] += (f"; the baseline stays {new.baseline.name} (Km and the scrub guard "
+                         "are measured against it; Undo takes the upload back; "
+                         "\"Make this the baseline\" makes the file the baseline).")
+            differ = st.differing_data(state.baseline, corner)
+            if differ:
+                parts.append(f"The file's {', '.join(differ)} data differ from the "
+                             "baseline's and are not used: the page rates every design with "
+                             "the baseline's.")
+        far = st.outside_range(new, range_mm)
+        if far:
+            parts.append(f"{len(far)} coordinates ({', '.join(far[:3])}"
+                         f"{', ...' if len(far) > 3 else ''}) lie further than "
+                         f"±{range_mm:g} mm from the baseline: entries and sliders move a "
+                         "coordinate only within that range of it.")
+        msg = html.Span(" ".join((*parts, *notes)), className="good", id="upload-ok")
+        return new, msg
 
     @functools.lru_cache(maxsize=4)
     def evaluator(baseline_text: str) -> Evaluator:
@@ -484,7 +520,7 @@ def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
     def load_design(data: Any) -> tuple[Corner, np.ndarray, Evaluation]:
         """Check the design sent by the page and evaluate it (the tables and the 3-D view
         ask for the same design one after the other: the second gets it from the cache)."""
-        baseline, points = _sent_design(data)
+        baseline, points, _ = _sent_design(data)
         return baseline, points, _evaluated(data["baseline"], tuple(points.ravel().tolist()))
 
     @app.callback(
@@ -494,7 +530,7 @@ def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
         State("design", "data"),
     )
     def _sliders(selected: Any, _loaded: Any, data: Any) -> list[html.Div]:
-        baseline, points = _sent_design(data)
+        baseline, points, _ = _sent_design(data)
         if selected is None:
             selected = []
         if not isinstance(selected, list) or not all(v in DESIGN_VARIABLES for v in selected):
@@ -575,9 +611,9 @@ def create_app(corner: Corner, *, range_mm: float = st.DEFAULT_RANGE_MM,
             raise BadRequest("unknown download format")
         if not any(isinstance(c, int) and c > 0 for c in (clicks or [])):
             return dash.no_update
-        baseline, points = _sent_design(data)
+        baseline, points, name = _sent_design(data)
         fmt = str(trigger["fmt"])
-        corner = baseline.with_points(points)
+        corner = baseline.with_points(points, name=name)
         name = _SAFE_NAME.sub("_", corner.name).strip("._") or "corner"
         return {"content": corner_download(corner, fmt),
                 "filename": f"{name}{DOWNLOAD_FORMATS[fmt]}", "type": "text/plain"}
