@@ -19,6 +19,7 @@ import pytest
 from browser import chromium
 from hardpoint.io import read_corner
 from hardpoint.io.corner_file import dump, load, load_preset, preset_text
+from hardpoint.kinematics.responses import baseline_kpi_deg
 from hardpoint.optim.constraints import DEFAULT_CONSTRAINTS, DEFAULT_TOLERANCE
 from hardpoint.serve.figures import PANELS
 
@@ -251,11 +252,25 @@ def test_the_page_edits_undoes_loads_saves_and_refuses(server, tmp_path):
         chooser.send_keys(str(upload))
         wait(driver, lambda d: d.find_element(By.ID, "corner-name").text
              == "lunar-rover-published-opt")
-        wait(driver, lambda d: cell(d, "base", "lca_outer.z").text == "128.8")
+        # the file is the current design; the baseline stays (the file records none)
+        wait(driver, lambda d: cell(d, "delta", "lca_outer.z").text == "-1.220")
+        assert cell(driver, "base", "lca_outer.z").text == "130.02"
+        assert driver.find_element(By.ID, "baseline-name").text == "lunar-rover"
         opt_table = sweep_of(load_preset("lunar-rover-published-opt"), tmp_path, "opt")
         wait(driver, lambda d: np.allclose(toe_curve(d), opt_table.toe_deg, rtol=1e-9,
                                            atol=1e-9))
+        np.testing.assert_allclose(toe_curve(driver, "baseline"), baseline_table.toe_deg,
+                                   rtol=1e-9, atol=1e-9)
         assert not driver.find_elements(By.ID, "failure")
+        # one Undo brings back the design before the upload, Redo the upload
+        assert driver.find_element(By.ID, "undo").is_enabled()
+        driver.find_element(By.ID, "undo").click()
+        wait(driver, lambda d: field(d, "uca_outer.z").get_attribute("value") == "475.1")
+        wait(driver, lambda d: d.find_elements(By.ID, "failure"))
+        assert driver.find_element(By.ID, "corner-name").text == "lunar-rover"
+        driver.find_element(By.ID, "redo").click()
+        wait(driver, lambda d: cell(d, "delta", "lca_outer.z").text == "-1.220")
+        wait(driver, lambda d: not d.find_elements(By.ID, "failure"))
 
         # 7. the 3-D view follows the travel slider
         handle = driver.find_element(By.CSS_SELECTOR, "#travel [role=slider]")
@@ -263,5 +278,107 @@ def test_the_page_edits_undoes_loads_saves_and_refuses(server, tmp_path):
         wait(driver, lambda d: "Corner at travel +5.0 mm" in d.find_element(
             By.ID, "corner3d").text)
 
+        severe = [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
+        assert severe == []
+
+
+def constraint_cells(driver, name):
+    """(baseline, current, margin) as the constraint table shows them."""
+    from selenium.webdriver.common.by import By
+
+    tds = driver.find_element(By.ID, f"constraint-{name}").find_elements(By.TAG_NAME, "td")
+    return tuple(td.text for td in tds[2:5])
+
+
+def screenshot(driver, path, element_id=None):
+    """Save a screenshot of the page's top, or with ``element_id`` scrolled to the top."""
+    driver.execute_script("window.scrollTo(0, 0)" if element_id is None else
+                          f"document.getElementById('{element_id}').scrollIntoView()")
+    driver.save_screenshot(str(path))
+    assert path.stat().st_size > 0
+    return path
+
+
+def upload(driver, path):
+    from selenium.webdriver.common.by import By
+
+    driver.find_element(By.CSS_SELECTOR, "#upload input[type=file]").send_keys(str(path))
+
+
+def test_an_upload_keeps_the_baseline_and_undo_takes_it_back(server, tmp_path):
+    """Screenshots: after an upload the title names the file's design against the kept
+    baseline, the message says so, Undo is enabled and the baseline's Km and scrub guard
+    read 0; after 'Make this the baseline' and after a file recording its baseline."""
+    from selenium.webdriver.common.by import By
+
+    url, _ = server
+    opt = load_preset("lunar-rover-published-opt")
+    with chromium(tmp_path / "profile") as driver:
+        driver.get(url)
+        wait(driver, lambda d: toe_curve(d) is not None and d.find_elements(
+            By.ID, "constraint-Km"))
+        type_into(driver, "lca_outer.z", "131")
+        wait(driver, lambda d: cell(d, "delta", "lca_outer.z").text == "+0.980")
+        design = tmp_path / "design.toml"
+        dump(opt, design)
+        upload(driver, design)
+        wait(driver, lambda d: d.find_element(By.ID, "corner-name").text == opt.name)
+        wait(driver, lambda d: cell(d, "delta", "lca_outer.z").text == "-1.220")
+        km = baseline_kpi_deg(opt) - baseline_kpi_deg(ROVER)
+        wait(driver, lambda d: constraint_cells(d, "Km")[1] == f"{km:.4f} deg")
+        screenshot(driver, tmp_path / "upload.png")
+        screenshot(driver, tmp_path / "upload-constraints.png", "constraints")
+        # what the screenshot shows: the baseline stays, the message says so, Undo is on
+        assert driver.find_element(By.ID, "baseline-name").text == "lunar-rover"
+        assert cell(driver, "base", "lca_outer.z").text == "130.02"
+        message = driver.find_element(By.ID, "upload-ok").text
+        assert message.startswith(f"loaded {opt.name} from design.toml as the current design; "
+                                  "the baseline stays lunar-rover")
+        assert driver.find_element(By.ID, "undo").is_enabled()
+        assert constraint_cells(driver, "Km")[0] == "0.0000 deg"
+        assert constraint_cells(driver, "Km")[2] == f"{1 - abs(km):.4f} deg"
+        assert constraint_cells(driver, "scrub_change_max_mm")[0] == "0.0000 mm"
+        assert constraint_cells(driver, "scrub_change_max_mm")[1] != "0.0000 mm"
+
+        # one Undo brings back the design before the upload
+        driver.find_element(By.ID, "undo").click()
+        wait(driver, lambda d: cell(d, "delta", "lca_outer.z").text == "+0.980")
+        assert driver.find_element(By.ID, "corner-name").text == "lunar-rover"
+        driver.find_element(By.ID, "redo").click()
+        wait(driver, lambda d: cell(d, "delta", "lca_outer.z").text == "-1.220")
+
+        # make it the baseline: its own Km and scrub guard are 0 with their full margin
+        driver.find_element(By.ID, "make-baseline").click()
+        wait(driver, lambda d: d.find_element(By.ID, "baseline-name").text == opt.name)
+        wait(driver, lambda d: cell(d, "base", "lca_outer.z").text == "128.8")
+        wait(driver, lambda d: constraint_cells(d, "Km") == ("0.0000 deg", "0.0000 deg",
+                                                             "1.0000 deg"))
+        screenshot(driver, tmp_path / "make-baseline.png")
+        screenshot(driver, tmp_path / "make-baseline-constraints.png", "constraints")
+        assert constraint_cells(driver, "scrub_change_max_mm") == (
+            "0.0000 mm", "0.0000 mm", "8.0000 mm")
+        assert cell(driver, "delta", "lca_outer.z").text == "0"
+        assert "is now the baseline" in driver.find_element(By.ID, "baseline-message").text
+        np.testing.assert_allclose(toe_curve(driver, "baseline"), toe_curve(driver),
+                                   rtol=0, atol=0)
+        driver.find_element(By.ID, "undo").click()
+        wait(driver, lambda d: d.find_element(By.ID, "baseline-name").text == "lunar-rover")
+        wait(driver, lambda d: cell(d, "base", "lca_outer.z").text == "130.02")
+        wait(driver, lambda d: constraint_cells(d, "Km")[1] == f"{km:.4f} deg")
+
+        # a file recording its baseline: that baseline and the file's design, one step
+        older = ROVER.moved({"uca_outer.z": 552.0}, name="older-rover")
+        chosen = tmp_path / "chosen.toml"
+        dump(opt.with_baseline(older), chosen)
+        upload(driver, chosen)
+        wait(driver, lambda d: d.find_element(By.ID, "baseline-name").text == "older-rover")
+        wait(driver, lambda d: cell(d, "base", "uca_outer.z").text == "552")
+        screenshot(driver, tmp_path / "recorded-baseline.png")
+        assert "the file records the baseline it was made from, older-rover, which is now " \
+               "the baseline" in driver.find_element(By.ID, "upload-ok").text
+        assert cell(driver, "delta", "uca_outer.z").text == f"{553.3 - 552.0:+.3f}"
+        driver.find_element(By.ID, "undo").click()
+        wait(driver, lambda d: d.find_element(By.ID, "baseline-name").text == "lunar-rover")
+        wait(driver, lambda d: cell(d, "delta", "lca_outer.z").text == "-1.220")
         severe = [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
         assert severe == []
