@@ -382,3 +382,121 @@ def test_an_upload_keeps_the_baseline_and_undo_takes_it_back(server, tmp_path):
         wait(driver, lambda d: cell(d, "delta", "lca_outer.z").text == "-1.220")
         severe = [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
         assert severe == []
+
+
+BOXES = """
+const box = e => { const b = e.getBoundingClientRect();
+                   return {left: b.left, top: b.top, right: b.right, bottom: b.bottom}; };
+const out = {};
+for (const id of arguments[0]) {
+    const g = document.getElementById(id);
+    out[id] = {legend: [...g.querySelectorAll('.legend')].map(box),
+               title: [...g.querySelectorAll('.gtitle')].map(box)};
+}
+return out;
+"""
+
+SCENE = """
+const graph = document.getElementById('corner3d');
+const canvases = [...graph.querySelectorAll('canvas')].filter(c => c.clientHeight > 0);
+const box = e => { const b = e.getBoundingClientRect();
+                   return {left: b.left, top: b.top, right: b.right, bottom: b.bottom}; };
+const menus = [...graph.querySelectorAll('.updatemenu-container')].map(box);
+return {graph: box(graph), column: box(graph.closest('.column')), menus: menus,
+        canvases: canvases.map(box), width: document.documentElement.clientWidth,
+        ratio: window.devicePixelRatio};
+"""
+
+NUMBER_FITS = """
+return [...document.querySelectorAll(arguments[0])].map(i => {
+    const old = i.value;
+    i.value = arguments[1];
+    const fit = [i.scrollWidth, i.clientWidth];
+    i.value = old;
+    return fit;
+});
+"""
+
+
+def intersect(a, b):
+    return (a["left"] < b["right"] and b["left"] < a["right"]
+            and a["top"] < b["bottom"] and b["top"] < a["bottom"])
+
+
+def test_the_layout_fits_and_the_recession_panel_and_guard_are_shown(server, tmp_path):
+    """Screenshots: the wear plot's legend under its title, the whole 3-D view, slider
+    boxes showing the longest value, the recession panel and its guard row."""
+    from PIL import Image
+    from selenium.webdriver.common.by import By
+
+    url, _ = server
+    with chromium(tmp_path / "profile") as driver:
+        driver.get(url)
+        wait(driver, lambda d: toe_curve(d) is not None and d.find_elements(
+            By.ID, "constraint-recession_range_mm") and d.find_elements(
+            By.CSS_SELECTOR, "#corner3d canvas") and d.find_elements(
+            By.CSS_SELECTOR, "#wear-stroke .legend"))
+        time.sleep(1.0)  # let plotly finish drawing before the screenshots
+
+        # the legends and the titles of the 2-D figures do not overlap
+        screenshot(driver, tmp_path / "wear-stroke.png", "wear-stroke")
+        boxes = driver.execute_script(BOXES, ["wear-stroke", "wear-camber", "wear-toe",
+                                              "alignment"])
+        for graph, found in boxes.items():
+            assert len(found["legend"]) == 1 and len(found["title"]) == 1, graph
+            assert not intersect(found["legend"][0], found["title"][0]), (graph, found)
+        stroke = boxes["wear-stroke"]
+        assert stroke["legend"][0]["top"] >= stroke["title"][0]["bottom"]
+
+        # the 3-D view lies inside its column and the window, and nothing of it is cut
+        # off at its left edge: the strip along that edge is background
+        shot = screenshot(driver, tmp_path / "corner3d.png", "corner3d")
+        scene = driver.execute_script(SCENE)
+        assert scene["canvases"], scene
+        for c in [scene["graph"], *scene["canvases"]]:
+            assert c["left"] >= scene["column"]["left"] - 0.5, scene
+            assert c["left"] >= 0 and c["right"] <= scene["width"] + 0.5, scene
+        canvas = max(scene["canvases"], key=lambda c: c["right"] - c["left"])
+        k = scene["ratio"]
+        # (the camera buttons, above the scene, may reach into the canvas's top rows)
+        top = max([canvas["top"], 0.0, *(m["bottom"] + 1 for m in scene["menus"])])
+        with Image.open(shot) as image:
+            strip = np.asarray(image.convert("RGB").crop((
+                round(k * canvas["left"]), round(k * top),
+                round(k * canvas["left"]) + 4,
+                round(k * min(canvas["bottom"], scene["graph"]["bottom"], 1000)))))
+        dark = np.argwhere(strip.min(axis=2) < 245)
+        assert strip.size and not dark.size, (
+            f"the 3-D scene is cut off at its left edge: {len(dark)} drawn pixels "
+            f"from (x, y) = {(canvas['left'] + dark[0][1], top + dark[0][0])}, {scene}")
+
+        # the number boxes show the longest coordinate whole
+        screenshot(driver, tmp_path / "sliders.png", "sliders")
+        for selector in (".dash-range-slider-input", ".coord input, input.coord"):
+            fits = driver.execute_script(NUMBER_FITS, selector, "-1234.567")
+            assert fits, selector
+            assert all(scroll <= client for scroll, client in fits), (selector, fits)
+
+        # the recession (wheel-centre x-shift) panel is drawn, with the sweep's curve, and
+        # its guard is listed
+        label = dict(PANELS)["wheel_center_x_shift_mm"]
+        titles = driver.execute_script(
+            "return [...document.querySelectorAll('#alignment .annotation-text')]"
+            ".map(e => e.textContent)")
+        assert label in titles
+        driver.execute_script(
+            "[...document.querySelectorAll('#alignment .annotation-text')]"
+            ".find(e => e.textContent === arguments[0]).scrollIntoView()", label)
+        driver.save_screenshot(str(tmp_path / "recession-panel.png"))
+        table = sweep_of(ROVER, tmp_path, "baseline")
+        for series in ("baseline", "current"):
+            curve = np.array(driver.execute_script(TOE_CURVE, series, label), dtype=float)
+            np.testing.assert_allclose(curve, table.wheel_center_x_shift_mm, rtol=1e-9,
+                                       atol=1e-9)
+        row = driver.find_element(By.ID, "constraint-recession_range_mm")
+        screenshot(driver, tmp_path / "recession-guard.png", "constraints")
+        assert row.is_displayed()
+        cells = [td.text for td in row.find_elements(By.TAG_NAME, "td")]
+        assert cells[:2] == ["recession_range_mm", "recession_range_mm <= 10 mm"]
+        assert cells[2] == f"{np.ptp(table.wheel_center_x_shift_mm):.4f} mm"
+        assert row.get_attribute("data-status") in ("pass", "fail")

@@ -38,6 +38,17 @@ PANELS: tuple[tuple[str, str], ...] = tuple(
 
 WEAR_PANEL = (("wear_nmm", "wear work per contact passage, N·mm"),)
 
+CAMERA_ZOOM_OUT = 1.5
+"""How much farther the page's 3-D camera stands than the report's: the page's view is
+narrower (the legend beside it), and at the report's distance the scene's left part and its
+axis labels fell outside the plot."""
+
+WEAR_STROKE_HEIGHT = 380
+WEAR_STROKE_MARGIN_TOP = 110
+WEAR_LEGEND_TOP_PX = 44
+"""Top of the wear-stroke legend below the figure's top, px: under the title (which ends
+about 35 px down), above the panel title."""
+
 
 def jsonable(values: npt.ArrayLike) -> list[float | None]:
     """A float array as a JSON list, NaN as null (a gap in a plotly line)."""
@@ -171,8 +182,19 @@ def corner_figure(baseline: Corner, current_points: FloatArray, ev: Evaluation) 
     current = posed_outline(baseline, current_points, ev, 1, index) or base
     fig = interactive.corner_3d([(SERIES[0], [base]), (SERIES[1], [current])], start_index=0)
     # one pose: the page's own travel slider chooses it, so the figure's slider goes
-    fig.update_layout(sliders=[], height=600, uirevision="corner")
+    fig.update_layout(sliders=[], height=600, uirevision="corner",
+                      margin={"l": 8, "r": 0, "t": 80, "b": 0},
+                      scene_camera=_zoomed_out(fig.layout.scene.camera.to_plotly_json()))
+    for menu in fig.layout.updatemenus:
+        menu.buttons = [dict(b.to_plotly_json(), args=[{"scene.camera": _zoomed_out(
+            b.args[0]["scene.camera"])}]) for b in menu.buttons]
     return fig
+
+
+def _zoomed_out(camera: dict[str, Any]) -> dict[str, Any]:
+    """``camera`` with its eye :data:`CAMERA_ZOOM_OUT` times as far from the centre."""
+    eye = {k: CAMERA_ZOOM_OUT * float(v) for k, v in camera["eye"].items()}
+    return {**camera, "eye": eye}
 
 
 def corner_update(baseline: Corner, current_points: FloatArray, ev: Evaluation,
@@ -215,7 +237,12 @@ def wear_stroke_figure(ev: Evaluation) -> go.Figure:
     fig = interactive.travel_curves(_wear_lines(ev), list(SERIES),  # type: ignore[arg-type]
                                     panels=WEAR_PANEL, cols=1,
                                     title="Wear work along the stroke")
-    fig.update_layout(height=380, uirevision="wear", margin={"t": 110})
+    # the builder puts its legend a fixed height above the panel, for its own taller
+    # margin: here it is placed below the title in the figure's own coordinates
+    fig.update_layout(height=WEAR_STROKE_HEIGHT, uirevision="wear",
+                      margin={"t": WEAR_STROKE_MARGIN_TOP},
+                      legend={"yref": "container", "yanchor": "top",
+                              "y": 1.0 - WEAR_LEGEND_TOP_PX / WEAR_STROKE_HEIGHT})
     return fig
 
 
