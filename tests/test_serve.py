@@ -414,3 +414,19 @@ def test_upload_round_trip_and_refusals():
     assert str(info.value).startswith("bad.toml: points.lca_outer[2]")
     assert "/etc" not in str(info.value)
     assert dumps(ROVER) == corner_download(ROVER, "toml")
+
+
+def test_the_wear_table_writes_a_change_as_every_table_does():
+    """-97.5 % (less): 100 (current/baseline - 1), hardpoint.change's convention."""
+    from hardpoint.change import change_text
+    from hardpoint.serve.app import _wear_table
+
+    ev = evaluate(ROVER, moved("tierod_inner.z", -2.0).points)
+    div = _wear_table(ev)
+    table, note = div.children
+    row = next(r for r in table.children if getattr(r, "id", None) == "wear-comprehensive_nmm")
+    base, cur = ev.wear
+    assert cur is not None
+    expected = change_text(base.summary.comprehensive_nmm, cur.summary.comprehensive_nmm)
+    assert row.children[3].children == expected and "%" in expected
+    assert "negative = less wear" in note.children

@@ -30,6 +30,7 @@ from dash import ALL, Input, Output, Patch, State, ctx, dcc, html
 from dash.exceptions import DependencyException
 from werkzeug.exceptions import BadRequest, HTTPException, NotFound, TooManyRequests
 
+from hardpoint.change import change_text
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError
 from hardpoint.kinematics.responses import baseline_kpi_deg
@@ -207,18 +208,17 @@ def _wear_table(ev: Evaluation) -> html.Div:
     if base is None:
         return html.Div("the baseline cannot assemble through the stroke", className="bad")
     rows = [html.Tr([html.Th(h) for h in ("N·mm per contact passage", "baseline", "current",
-                                           "change, %")])]
+                                           "change")])]
     for key, label in (("comprehensive_nmm", "stroke mean"),
                        ("camber_part_nmm", "camber part (mean)"),
                        ("toe_part_nmm", "toe part (mean)"), ("max_nmm", "largest")):
         b = float(getattr(base.summary, key))
         c = float(getattr(cur.summary, key)) if cur is not None else math.nan
-        change = 100.0 * (1.0 - c / b) if b != 0.0 and math.isfinite(c) else math.nan
         rows.append(html.Tr([html.Td(label), html.Td(_num(b, 2), className="num"),
                              html.Td(_num(c, 2), className="num"),
-                             html.Td(_num(change, 2), className="num")],
+                             html.Td(change_text(b, c), className="num")],
                             id=f"wear-{key}", **_data(value=repr(c))))
-    note = html.P("change = 100 (1 − current/baseline): positive = less wear", className="hint")
+    note = html.P("change = 100 (current/baseline − 1): negative = less wear", className="hint")
     return html.Div([html.Table(rows, className="results"), note])
 
 
