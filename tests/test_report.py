@@ -87,6 +87,10 @@ def test_wear_twin_draws_the_same_series() -> None:
     # the ranges span what each design sweeps, not a fixed 0..5 deg
     spans = [(min(t.x), max(t.x)) for t in a.data[1:]]
     assert spans == [(-1.77, 9.74), (-0.3, 3.7)]
+    # the range bars have a band of their own: the wear axis starts at 0, not below it
+    assert a.data[0].yaxis == "y" and {t.yaxis for t in a.data[1:]} == {"y2"}
+    assert b.axes[0].get_ylim()[0] == 0.0 and len(b.axes) == 2
+    assert all(min(line.get_ydata()) >= 0.0 for line in b.axes[0].get_lines())
 
 
 def test_pareto_twin_draws_the_same_series() -> None:

@@ -131,10 +131,10 @@ def constraint_bands(constraints: list[dict[str, object]], travel_min_mm: float,
     return out
 
 
-def range_levels(n: int, top: float) -> list[float]:
-    """Heights of the ``n`` range bars under a wear curve whose largest value is ``top``."""
-    step = 0.05 * top if top > 0 else 1.0
-    return [-(k + 1) * step for k in range(n)]
+def range_levels(n: int) -> list[float]:
+    """Rows of the ``n`` range bars in their own band below a wear curve, the first design
+    on top (so the curve's axis keeps its own scale, from 0)."""
+    return [float(n - 1 - k) for k in range(n)]
 
 
 __all__ = ["GUARD_PLACES", "RESPONSE_PLACES", "Band", "constraint_bands", "data_range",

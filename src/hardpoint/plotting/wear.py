@@ -107,19 +107,25 @@ def wear_range_figure(curves: dict[str, tuple[FloatArray, FloatArray]],
     curves : {label: (angle_deg, wear_nmm)}
     ranges : sequence of (Series, lo_deg, hi_deg)
     """
-    fig = Figure(figsize=(6.4, 4.2), layout="constrained")
-    ax = fig.subplots()
+    fig = Figure(figsize=(6.4, 4.8), layout="constrained")
+    ax, band = fig.subplots(2, 1, sharex=True, height_ratios=[4, 1])
     for label, (x, y) in curves.items():
         ax.plot(x, y, color=palette.NEUTRAL, lw=1.8, label=label)
-    top = max(float(np.nanmax(y)) for _, y in curves.values())
-    for (s, lo, hi), level in zip(ranges, range_levels(len(ranges), top), strict=True):
-        ax.plot([lo, hi], [level, level], color=s.color, lw=5, marker="o",
-                label=f"{s.label}: {lo:+.2f} .. {hi:+.2f} deg")
-    ax.set_xlabel(x_title)
+    levels = range_levels(len(ranges))
+    for (s, lo, hi), level in zip(ranges, levels, strict=True):
+        band.plot([lo, hi], [level, level], color=s.color, lw=5, marker="o",
+                  label=f"{s.label}: {lo:+.2f} .. {hi:+.2f} deg")
+    ax.set_ylim(bottom=0.0)
     ax.set_ylabel("wear work per contact passage, N·mm")
     ax.set_title(title, fontsize=9)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    handles = ax.get_lines() + band.get_lines()  # one legend, clear of the bars
+    ax.legend(handles=handles, labels=[str(h.get_label()) for h in handles], fontsize=7,
+              loc="upper left")
+    band.set_yticks(levels, [s.label for s, _, _ in ranges], fontsize=7)
+    band.set_ylim(-0.5, len(ranges) - 0.5)
+    band.set_xlabel(x_title)
+    band.grid(True, axis="x", alpha=0.3)
     return fig
 
 

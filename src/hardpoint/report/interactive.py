@@ -101,20 +101,26 @@ def wear_curves(curves: Mapping[str, tuple[FloatArray, FloatArray]],
     ----------
     curves : {label: (angle_deg, wear_nmm)}
     ranges : sequence of (Series, lo_deg, hi_deg)
-        The angle range each design covers over the stroke, drawn as a bar at
-        :func:`hardpoint.plotting.bands.range_levels`.
+        The angle range each design covers over the stroke, drawn as a bar in a band of its
+        own below the curve (rows of :func:`hardpoint.plotting.bands.range_levels`).
     """
-    fig = go.Figure()
+    fig = make_subplots(rows=2, cols=1, shared_xaxes=True, row_heights=[0.8, 0.2],
+                        vertical_spacing=0.05)
     for label, (x, y) in curves.items():
         fig.add_trace(go.Scatter(x=x, y=y, mode="lines", name=label,
-                                 line={"color": palette.NEUTRAL, "width": 2}))
-    top = max(float(np.nanmax(y)) for _, y in curves.values())
-    for (s, lo, hi), level in zip(ranges, range_levels(len(ranges), top), strict=True):
+                                 line={"color": palette.NEUTRAL, "width": 2}), row=1, col=1)
+    levels = range_levels(len(ranges))
+    for (s, lo, hi), level in zip(ranges, levels, strict=True):
         fig.add_trace(go.Scatter(x=[lo, hi], y=[level, level], mode="lines+markers",
                                  name=f"{s.label}: {lo:+.2f} .. {hi:+.2f} deg",
-                                 line={"color": s.color, "width": 6}))
-    fig.update_layout(title=title, xaxis_title=x_title,
-                      yaxis_title="wear work per contact passage, N·mm", height=420, **LAYOUT)
+                                 line={"color": s.color, "width": 6}), row=2, col=1)
+    fig.update_layout(title=title, height=460, **LAYOUT)
+    fig.update_yaxes(title_text="wear work per contact passage, N·mm", rangemode="tozero",
+                     row=1, col=1)
+    fig.update_yaxes(tickvals=levels, ticktext=[s.label for s, _, _ in ranges],
+                     range=[-0.5, len(ranges) - 0.5], title_text="range over the stroke",
+                     row=2, col=1)
+    fig.update_xaxes(title_text=x_title, row=2, col=1)
     return fig
 
 
