@@ -249,13 +249,18 @@ def prepare_output_file(path: str | os.PathLike[str], key: str = "--to", *,
     return p
 
 
-def _alive(pid: int) -> bool:
+def process_alive(pid: int) -> bool:
+    """True if a process ``pid`` runs on this host (or might: one not ours to signal)."""
+    if pid <= 0:
+        return False
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
     except PermissionError:
         return True
+    except OSError:  # e.g. Windows refuses signal 0 for a process that is gone
+        return False
     return True
 
 
@@ -275,7 +280,7 @@ def remove_stale_temporaries(folder: Path) -> list[Path]:
         if not pid_text.isdigit():
             continue
         pid = int(pid_text)
-        if pid == os.getpid() or _alive(pid):
+        if pid == os.getpid() or process_alive(pid):
             continue
         try:
             entry.unlink()
@@ -291,5 +296,5 @@ __all__ = [
     "MAX_TRAVEL_POINTS", "MIN_DRIVE_DISTANCE_KM", "available_memory_bytes", "check_count",
     "check_drive", "check_drive_memory", "check_input_file", "check_memory", "check_name",
     "check_optimization", "check_range", "check_sweep_memory", "check_travel_points",
-    "prepare_output_file", "prepare_output_folder", "remove_stale_temporaries",
+    "prepare_output_file", "prepare_output_folder", "process_alive", "remove_stale_temporaries",
 ]

@@ -31,6 +31,7 @@ from pathlib import Path
 from types import TracebackType
 
 from hardpoint.errors import InputError
+from hardpoint.io.checks import process_alive
 
 if sys.platform != "win32":
     import fcntl
@@ -66,21 +67,6 @@ def _record_of(text: str) -> LockRecord | None:
                           str(data.get("started", "")))
     except (ValueError, TypeError, KeyError):
         return None
-
-
-def _alive_here(pid: int) -> bool:
-    """True if a process ``pid`` runs on this host (or might: not ours to signal)."""
-    if pid <= 0:
-        return False
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    except OSError:  # e.g. Windows refuses signal 0 for a process that is gone
-        return False
-    return True
 
 
 def _read_fd(fd: int) -> str:
@@ -122,7 +108,7 @@ class FolderLock:
         old = self.took_over
         if old is None:
             return None
-        why = ("no longer runs" if not _alive_here(old.pid)
+        why = ("no longer runs" if not process_alive(old.pid)
                else "no longer holds it (its PID now belongs to another process)")
         return f"took over the stale lock {self.path} of {old.describe()}, which {why}"
 
@@ -279,7 +265,7 @@ def _lock_exclusive(folder: Path, path: Path, record: LockRecord, key: str) -> F
             except FileNotFoundError:  # released meanwhile: try again
                 continue
             elsewhere = holder is not None and holder.host != record.host
-            if holder is None or elsewhere or _alive_here(holder.pid):
+            if holder is None or elsewhere or process_alive(holder.pid):
                 raise _refusal(folder, key, holder, path, elsewhere=elsewhere) from None
             # its run ended without releasing the lock (kill -9). Two runs taking over the
             # same stale lock at the same moment could both succeed here; flock, where
