@@ -286,3 +286,21 @@ def test_an_unreachable_target_says_so_and_names_the_tolerances_to_tighten(small
     assert yields[-1] > yields[0]
     first = br.allocation.tightenings[0]
     assert (first.from_mm, first.to_mm) == (2.0, 1.0)
+
+
+def test_build_ready_false_delivers_the_on_paper_optimum_and_says_so(rover, tmp_path,
+                                                                        capsys) -> None:
+    out = tmp_path / "o"
+    assert main(["optimize", "--preset", "lunar-rover", "--variables", "all", "--pop", "16",
+                 "--gen", "3", "--restarts", "1", "--feasibility-starts", "2",
+                 "--no-build-ready", "--no-progress", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "build-ready stage off" in printed
+    assert not (out / "build_ready.json").exists() and not (out / "nominal.toml").exists()
+    import pandas as pd
+
+    row = pd.read_csv(out / "pareto.csv").query("chosen").iloc[0]
+    chosen = load(out / "chosen.toml")
+    for name in ("lca_outer.z", "uca_outer.y", "tierod_outer.x"):
+        assert chosen.coordinate(name) == row[name]  # the search's own, not rounded
+    assert chosen.baseline_points is not None  # it still records its baseline

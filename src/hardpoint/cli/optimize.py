@@ -363,7 +363,8 @@ def show(done: OptimizeRun, options: OptimizeOptions) -> None:
     if done.build_ready is not None:
         print("\n".join(build_ready_lines(done.build_ready)))
     elif options.build_ready is None and options.robust is None:
-        print("build-ready stage off (--no-build-ready): chosen.toml is the on-paper optimum; "
+        print("build-ready stage off (build_ready = false, --no-build-ready): chosen.toml is "
+              "the on-paper optimum; "
               "check its yield with hardpoint tolerance")
     if result.surrogate_error is not None:
         print("surrogate - exact over the Pareto designs (max |error|, rms):")
