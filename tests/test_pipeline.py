@@ -80,11 +80,11 @@ def test_documents_round_trip_and_refuse_other_versions(runs, tmp_path: Path, ke
     data = json.loads(text)
     assert doc.to_dict() == data  # every key written is read back, nothing lost
     assert cls.from_dict(json.loads(json.dumps(doc.to_dict(), allow_nan=False))) == doc
-    assert data["version"] == 1 and data["kind"].startswith("hardpoint.")
+    assert data["version"] == cls.VERSION and data["kind"].startswith("hardpoint.")
     other = tmp_path / "other.json"
     other.write_text(json.dumps({**data, "version": 99}))
     with pytest.raises(InputError, match=r"other\.json: version = 99: this hardpoint reads "
-                                         r"version 1"):
+                                         rf"version {cls.VERSION}"):
         cls.load(other)
     other.write_text(json.dumps({**data, "kind": "hardpoint.selection"}))
     with pytest.raises(InputError, match=r"other\.json: kind = 'hardpoint.selection'"):
