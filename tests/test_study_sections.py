@@ -78,7 +78,7 @@ def test_summary_gives_wear_per_km_and_drive_weighted_wear_baseline_to_chosen(
     assert [f[0].split(" (")[0] for f in facts] == ["wear per km", "drive-weighted wear work"]
     # means 13 -> 10 J/km (-23.1 %) and 42 -> 32 N mm (-23.8 %), both lower: good
     assert facts[0][1:] == ("13 → 10 J/km, -23.1 % (less)", "good")
-    assert facts[1][1:] == ("42 → 32 N·mm, -23.8 %", "good")
+    assert facts[1][1:] == ("42 → 32 N·mm, -23.8 % (less)", "good")
     assert "2 seeds" in facts[0][0]
     page = _page(report.Section("Summary", [report.Facts(facts)]))
     assert "13 → 10 J/km, -23.1 % (less)" in page
