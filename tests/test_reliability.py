@@ -1599,3 +1599,74 @@ def test_audit4_folder_or_fifo_without_extension_is_one_line(
     out = ["--out", tmp_path / "o", *FAST] if command == "sweep" else []
     assert "is a folder, not a file" in refused(capsys, command, folder, *out)
     assert "not a regular file" in refused(capsys, command, fifo, *out)
+
+
+# ---------------------------------------------------------------- audit 5: one table of bounds
+# A study file's [drive] took speed_kmh = 1e6 (a tyre load of 10 MN) and distance_km = 150
+# (the command line's limit is 100); robust samples = 10**9 failed after seconds with a memory
+# message naming no key; 100 000 seeds, a 200 000-term objective and a constraint given twice
+# ("Cs" and "Cs ") were accepted.
+
+_HUGE_SUM = " + ".join(["Cs"] * 200_000)
+
+
+@pytest.mark.parametrize("body, key, needle", [
+    ("[drive]\nspeed_kmh = 1e6\n", "drive.speed_kmh", "[0.1, 400] km/h"),
+    ("[drive]\ndistance_km = 150\n", "drive.distance_km", "[0.01, 100] km"),
+    ("[drive]\nseeds = [" + ", ".join(map(str, range(100_000))) + "]\n", "drive.seeds",
+     "must be <= 1,000"),
+    ("[optimization]\nrobust = { samples = 1000000000 }\n", "optimization.robust.samples",
+     "must be <= 100,000"),
+    ("[optimization]\nrestarts = 1000000\n", "optimization.restarts", "must be <= 100"),
+    (f'[objectives]\nexpressions = ["{_HUGE_SUM}"]\n[optimization]\nweights = [1.0]\n',
+     "objectives.expressions", "more than 100 terms"),
+    ('[objectives]\nexpressions = [' + ", ".join(['"W"'] * 11) + "]\n",
+     "objectives.expressions", "must be <= 10"),
+    ('[constraints]\nCs = [-4.0, -3.0]\n"Cs " = [-9.0, 9.0]\n', "constraints.Cs ",
+     "the same constraint as 'Cs'"),
+])
+def test_audit5_study_file_has_the_bounds_of_the_command_line(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], body: str, key: str,
+        needle: str) -> None:
+    from hardpoint.io.study_file import load as load_study
+
+    study = tmp_path / "study.toml"
+    study.write_text(body)
+    with pytest.raises(InputError) as info:  # the library refuses it at load ...
+        load_study(study)
+    assert info.value.key == key
+    t0 = time.perf_counter()
+    line = refused(capsys, "study", study, "--out", tmp_path / "o")  # ... and so does the CLI
+    assert time.perf_counter() - t0 < 10.0
+    assert f"{study}: {key} = " in line and needle in line and len(line) < 400
+    assert not (tmp_path / "o").exists()
+
+
+def test_audit5_the_api_has_the_same_bounds(tmp_path: Path) -> None:
+    from hardpoint.io.study_file import DriveSettings
+    from hardpoint.optim.robust import RobustSettings
+    from hardpoint.pipeline.options import DriveWearOptions
+
+    with pytest.raises(InputError, match=r"drive\.speed_kmh = 1000000\.0: must be in"):
+        DriveWearOptions(DriveSettings(speed_kmh=1e6))
+    with pytest.raises(InputError, match=r"drive\.seeds = 100000: must be <= 1,000"):
+        DriveWearOptions(DriveSettings(seeds=tuple(range(100_000))))
+    with pytest.raises(InputError, match=r"samples = 1000000000: must be <= 100,000"):
+        RobustSettings(samples=10 ** 9)
+    from hardpoint.expressions import parse_expression
+
+    with pytest.raises(InputError, match="more than 100 terms") as info:
+        parse_expression(_HUGE_SUM)
+    assert len(str(info.value)) < 300
+
+
+def test_audit5_robust_memory_is_estimated_before_the_search() -> None:
+    from hardpoint.io.checks import available_memory_bytes, check_robust_samples
+
+    available = available_memory_bytes()
+    assert available is not None
+    check_robust_samples(32, 100)  # the default
+    with pytest.raises(InputError, match=r"study\.toml: optimization\.robust\.samples = "
+                                         r"100000: .*of memory"):
+        check_robust_samples(100_000, max(4, available // 10 ** 7), "study.toml",
+                             "optimization.robust.samples")

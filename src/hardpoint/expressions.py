@@ -14,6 +14,10 @@ import re
 from hardpoint.errors import InputError
 from hardpoint.names import EXPRESSION_NAMES, RESPONSES
 
+MAX_EXPRESSION_TERMS = 100
+"""Most terms of one response expression: a corner has a few dozen responses, so a longer sum
+repeats them (listed with the other bounds in :mod:`hardpoint.io.checks`)."""
+
 _TERM = re.compile(r"\s*([+-])?\s*([A-Za-z_]\w*)\s*")
 
 
@@ -32,7 +36,15 @@ def parse_expression(expression: str, source: str = "constraints") -> dict[str, 
     text = expression.strip()
     if not text:
         raise InputError(source, "expression", expression, "empty expression")
+    n_terms = 0
     while pos < len(text):
+        n_terms += 1
+        if n_terms > MAX_EXPRESSION_TERMS:
+            shown = expression if len(expression) <= 40 else \
+                f"{expression[:20]}...({len(expression):,} characters)"
+            raise InputError(source, "expression", shown,
+                             f"has more than {MAX_EXPRESSION_TERMS} terms (a corner has a few "
+                             "dozen responses: a longer sum repeats them)")
         match = _TERM.match(text, pos)
         if match is None or match.end() == pos or (pos > 0 and match.group(1) is None):
             raise InputError(source, "expression", expression,
@@ -47,4 +59,4 @@ def parse_expression(expression: str, source: str = "constraints") -> dict[str, 
     return terms
 
 
-__all__ = ["parse_expression"]
+__all__ = ["MAX_EXPRESSION_TERMS", "parse_expression"]

@@ -18,6 +18,7 @@ import tempfile
 from pathlib import Path
 
 from hardpoint.errors import InputError
+from hardpoint.expressions import MAX_EXPRESSION_TERMS  # its bound, in this table too
 
 MAX_TRAVEL_POINTS = 100_001
 """Most travel samples of one stroke: 0.0025 mm steps over ±120 mm; more only costs time
@@ -46,6 +47,23 @@ MIN_DRIVE_DISTANCE_KM = 0.01
 DRIVE_SPEED_RANGE_KMH = (0.1, 400.0)
 """Meaningful drive speeds, km/h: a walking crawl to faster than any road car."""
 
+MAX_DRIVE_SEEDS = 1_000
+"""Most terrain seeds of a study's drive (``drive.seeds``): each is a whole drive of every
+design; the spread of the wear over seeds has long converged."""
+
+MAX_ROBUST_SAMPLES = 100_000
+"""Most common tolerance samples per design of a robust search (``--robust-samples``,
+``optimization.robust.samples``): every individual of every generation is evaluated over all
+of them; the quantile has long converged."""
+
+MAX_OBJECTIVES = 10
+"""Most objectives of one optimisation (``objectives.expressions``): NSGA-II's front means
+little beyond a few."""
+
+MAX_WORKERS_PER_CORE = 4
+"""Most local worker processes per core (``--workers``): beyond it the processes only
+compete for the cores and their memory."""
+
 MAX_NAME_LENGTH = 200
 """Longest corner name (it labels tables, figures and file headers)."""
 
@@ -63,6 +81,10 @@ BYTES_PER_SWEEP_SAMPLE = 4096
 
 BYTES_PER_BATCH_SAMPLE = 1024
 """Peak memory of one travel sample of one design in a batch (population, DOE)."""
+
+BYTES_PER_ROBUST_SAMPLE = 1024
+"""Peak memory of one tolerance sample of one design in a robust search (its drawn points
+and every response), besides the travel chunks."""
 
 BYTES_PER_DRIVE_METRE = 8 * 1024
 """Peak memory of one metre of a drive (terrain grid at 10 mm, envelope, record)."""
@@ -95,10 +117,13 @@ def check_range(source: str, key: str, value: float, low: float, high: float,
     return float(value)
 
 
-def _short(value: object) -> object:
+def short_value(value: object) -> object:
     """``value`` as it may appear in a message (a 400-digit number is not printed)."""
     text = repr(value)
     return value if len(text) <= 40 else f"{text[:20]}...({len(text)} characters)"
+
+
+_short = short_value
 
 
 def check_travel_points(points: int, source: str = "command line",
@@ -118,14 +143,45 @@ def check_optimization(population: int, generations: int, restarts: int = 1,
     check_count(source, "restarts", restarts, MAX_RESTARTS)
 
 
-def check_drive(distance_km: float, speed_kmh: float, source: str = "command line") -> None:
-    """Refuse a drive distance or speed outside the meaningful range."""
-    check_range(source, "--distance-km", distance_km, MIN_DRIVE_DISTANCE_KM,
+def check_drive(distance_km: float, speed_kmh: float, source: str = "command line", *,
+                keys: tuple[str, str] = ("--distance-km", "--speed-kmh")) -> None:
+    """Refuse a drive distance or speed outside the meaningful range; ``keys`` name the
+    distance and the speed in the message (the options, or a study file's keys)."""
+    check_range(source, keys[0], distance_km, MIN_DRIVE_DISTANCE_KM,
                 MAX_DRIVE_DISTANCE_KM, "km",
                 "shorter gives noise for statistics, longer only costs time and memory")
     low, high = DRIVE_SPEED_RANGE_KMH
-    check_range(source, "--speed-kmh", speed_kmh, low, high, "km/h",
+    check_range(source, keys[1], speed_kmh, low, high, "km/h",
                 "outside it the quarter-car statistics mean nothing")
+
+
+def check_drive_seeds(seeds: int, source: str = "command line",
+                      key: str = "drive.seeds") -> int:
+    """Refuse more than :data:`MAX_DRIVE_SEEDS` terrain seeds."""
+    return check_count(source, key, seeds, MAX_DRIVE_SEEDS,
+                       reason="each is a whole drive; the spread over seeds has converged")
+
+
+def check_robust_samples(samples: int, population: int, source: str = "command line",
+                         key: str = "--robust-samples") -> int:
+    """Refuse more than :data:`MAX_ROBUST_SAMPLES` tolerance samples per design, or a robust
+    search whose population over its samples would not fit in memory."""
+    check_count(source, key, samples, MAX_ROBUST_SAMPLES, least=2,
+                reason="every design of every generation is evaluated over all of them; "
+                       "the quantile has long converged")
+    check_memory(float(population) * float(samples + 1) * BYTES_PER_ROBUST_SAMPLE,
+                 f"{population:,} designs x {samples + 1:,} tolerance samples", key, samples,
+                 source)
+    return samples
+
+
+def check_workers(workers: int, source: str = "command line", key: str = "--workers") -> int:
+    """Refuse fewer than 1 or more than :data:`MAX_WORKERS_PER_CORE` x the cores' worker
+    processes."""
+    cores = os.cpu_count() or 1
+    return check_count(source, key, workers, MAX_WORKERS_PER_CORE * cores,
+                       reason=f"{MAX_WORKERS_PER_CORE} x the {cores} cores of this machine; "
+                              "more processes only compete for them and their memory")
 
 
 def available_memory_bytes() -> int | None:
@@ -168,10 +224,11 @@ def check_sweep_memory(designs: int, travel_points: int, source: str = "command 
                  travel_points if designs == 1 else designs, source)
 
 
-def check_drive_memory(distance_km: float, source: str = "command line") -> None:
+def check_drive_memory(distance_km: float, source: str = "command line",
+                       key: str = "--distance-km") -> None:
     """Memory estimate of a drive of ``distance_km``."""
     check_memory(distance_km * 1000.0 * BYTES_PER_DRIVE_METRE,
-                 f"a drive of {distance_km:g} km", "--distance-km", distance_km, source)
+                 f"a drive of {distance_km:g} km", key, distance_km, source)
 
 
 def check_name(source: str, key: str, name: str) -> str:
@@ -286,10 +343,13 @@ def remove_stale_temporaries(folder: Path) -> list[Path]:
 
 
 __all__ = [
-    "DRIVE_SPEED_RANGE_KMH", "MAX_COORDINATE_MM", "MAX_DRIVE_DISTANCE_KM", "MAX_FILE_BYTES",
-    "MAX_GENERATIONS", "MAX_NAME_LENGTH", "MAX_POPULATION", "MAX_RESTARTS", "MAX_SAMPLES",
-    "MAX_TRAVEL_POINTS", "MIN_DRIVE_DISTANCE_KM", "available_memory_bytes", "check_count",
-    "check_drive", "check_drive_memory", "check_input_file", "check_memory", "check_name",
-    "check_optimization", "check_range", "check_sweep_memory", "check_travel_points",
-    "prepare_output_file", "prepare_output_folder", "remove_stale_temporaries",
+    "DRIVE_SPEED_RANGE_KMH", "MAX_COORDINATE_MM", "MAX_DRIVE_DISTANCE_KM", "MAX_DRIVE_SEEDS",
+    "MAX_EXPRESSION_TERMS", "MAX_FILE_BYTES", "MAX_GENERATIONS", "MAX_NAME_LENGTH",
+    "MAX_OBJECTIVES", "MAX_POPULATION", "MAX_RESTARTS", "MAX_ROBUST_SAMPLES", "MAX_SAMPLES",
+    "MAX_TRAVEL_POINTS", "MAX_WORKERS_PER_CORE", "MIN_DRIVE_DISTANCE_KM",
+    "available_memory_bytes", "check_count", "check_drive", "check_drive_memory",
+    "check_drive_seeds", "check_input_file", "check_memory", "check_name",
+    "check_optimization", "check_range", "check_robust_samples", "check_sweep_memory",
+    "check_travel_points", "check_workers",
+    "prepare_output_file", "prepare_output_folder", "remove_stale_temporaries", "short_value",
 ]

@@ -21,12 +21,21 @@ from hardpoint import defaults as d
 from hardpoint.corner import Corner
 from hardpoint.errors import DeprecatedSpellingWarning, InputError
 from hardpoint.io.checks import (
+    MAX_EXPRESSION_TERMS,
     MAX_GENERATIONS,
+    MAX_OBJECTIVES,
     MAX_POPULATION,
+    MAX_RESTARTS,
     MAX_SAMPLES,
     check_count,
+    check_drive,
+    check_drive_memory,
+    check_drive_seeds,
     check_input_file,
+    check_robust_samples,
+    check_sweep_memory,
     check_travel_points,
+    short_value,
 )
 from hardpoint.io.corner_file import load_preset
 from hardpoint.io.files import read_toml
@@ -245,6 +254,9 @@ def _robust(r: _Reader) -> RobustSetting | None:
     samples = values.get("samples", 32)
     if not isinstance(samples, int) or samples < 2:
         raise r.fail(f"{key}.samples", samples, "must be a whole number >= 2")
+    population = r.get("optimization", "population")
+    check_robust_samples(samples, population if isinstance(population, int) else d.POPULATION,
+                         r.source, f"{key}.samples")
     check = check_count(r.source, f"{key}.check_samples",
                         values.get("check_samples", d.ROBUST_CHECK_SAMPLES), MAX_SAMPLES,
                         least=2, reason="the yield's interval is already narrow")
@@ -373,7 +385,7 @@ class _Reader:
         self.source = source
 
     def fail(self, key: str, value: object, problem: str) -> InputError:
-        return InputError(self.source, key, value, problem)
+        return InputError(self.source, key, short_value(value), problem)
 
     def get(self, section: str, key: str) -> Any:
         return self.data.get(section, {}).get(key)
@@ -484,10 +496,19 @@ def _bound(r: _Reader, key: str, value: object) -> float | None:
 
 def _constraints(r: _Reader) -> tuple[ConstraintSetting, ...]:
     settings = _default_constraints(_profile(r))
+    given: dict[str, str] = {}  # spelling without spaces -> the key as written
     for name, value in r.data.get("constraints", {}).items():
         if name == "profile":
             continue
         key = f"constraints.{name}"
+        bare = "".join(name.split())
+        if bare in given:
+            raise r.fail(key, value, f"the same constraint as {given[bare]!r} (the names "
+                                     "differ only in spaces); give it once")
+        given[bare] = name
+        if name.count("+") + name.count("-") >= MAX_EXPRESSION_TERMS:
+            raise r.fail(key, value, f"has more than {MAX_EXPRESSION_TERMS} terms (a corner "
+                                     "has a few dozen responses: a longer sum repeats them)")
         if value is False:
             if name not in settings:
                 raise r.fail(key, value, f"no default constraint of that name to remove"
@@ -550,6 +571,8 @@ def _objective_list(r: _Reader) -> tuple[str, ...] | None:
             isinstance(v, str) and v.strip() for v in value):
         raise r.fail("objectives.expressions", value,
                      'must be a non-empty list of response expressions, e.g. ["W"]')
+    check_count(r.source, "objectives.expressions", len(value), MAX_OBJECTIVES,
+                reason="NSGA-II's front means little beyond a few objectives")
     return tuple(_expression(r, "objectives.expressions", text) for text in value)
 
 
@@ -642,7 +665,7 @@ def parse(data: dict[str, Any], source: str = "<study>", base: Path | None = Non
                        and _finite(w) for w in weights) or sum(weights) == 0):
         raise r.fail("optimization.weights", weights,
                      f"must be {n_obj} numbers >= 0, one per objective, not all zero")
-    return StudySettings(
+    settings = StudySettings(
         source=source,
         corner_preset=corner_preset,
         corner_file=corner_file,
@@ -684,7 +707,9 @@ def parse(data: dict[str, Any], source: str = "<study>", base: Path | None = Non
         screen_by=_screen_by(r),
         objective_expressions=expressions,
         constraint_profile=_profile(r),
-        restarts=r.integer("optimization", "restarts", d.RESTARTS, low=1),
+        restarts=check_count(r.source, "optimization.restarts",
+                             r.integer("optimization", "restarts", d.RESTARTS, low=1),
+                             MAX_RESTARTS),
         feasibility_starts=r.integer("optimization", "feasibility_starts",
                                      d.FEASIBILITY_STARTS, low=0),
         tolerance_deg=r.number("optimization", "tolerance_deg", d.TOLERANCE_DEG, low=0.0),
@@ -702,6 +727,11 @@ def parse(data: dict[str, Any], source: str = "<study>", base: Path | None = Non
         drive=_drive(r),
         analyses_enabled=r.boolean("analyses", "enabled", True),
     )
+    # memory estimates before any work: one stroke, a population's strokes
+    check_sweep_memory(1, settings.travel_points, source, "travel.points")
+    check_sweep_memory(settings.population, settings.travel_points, source,
+                       "optimization.population")
+    return settings
 
 
 def _drive(r: _Reader) -> DriveSettings:
@@ -712,13 +742,16 @@ def _drive(r: _Reader) -> DriveSettings:
             or not all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds)
             or len(set(seeds)) != len(seeds)):
         raise r.fail("drive.seeds", seeds, "must be a list of distinct whole numbers >= 0")
+    check_drive_seeds(len(seeds), r.source, "drive.seeds")
+    speed = r.number("drive", "speed_kmh", 10.0, low=0.0, strict_low=True)
+    distance = r.number("drive", "distance_km", 2.0, low=0.0, strict_low=True)
+    # the bounds of the command line's --distance-km and --speed-kmh (hardpoint.io.checks)
+    check_drive(distance, speed, r.source, keys=("drive.distance_km", "drive.speed_kmh"))
+    check_drive_memory(distance, r.source, "drive.distance_km")
     return DriveSettings(
         enabled=r.boolean("drive", "enabled", True),
         terrain_preset=r.choice("drive", "terrain_preset", "mare", DRIVE_TERRAIN_PRESETS),
-        speed_kmh=r.number("drive", "speed_kmh", 10.0, low=0.0, strict_low=True),
-        distance_km=r.number("drive", "distance_km", 2.0, low=0.0, strict_low=True),
-        seeds=tuple(int(s) for s in seeds),
-    )
+        speed_kmh=speed, distance_km=distance, seeds=tuple(int(s) for s in seeds))
 
 
 def _threshold(r: _Reader) -> float:

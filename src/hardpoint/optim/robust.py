@@ -53,6 +53,7 @@ from hardpoint.doe.tolerance import (
 )
 from hardpoint.errors import InputError
 from hardpoint.executor import Executor, InProcessExecutor, concatenate, run_chunked
+from hardpoint.io.checks import MAX_ROBUST_SAMPLES, check_count
 from hardpoint.io.documents import finite_or_none
 from hardpoint.names import POINTS, RESPONSES, variable_index
 from hardpoint.optim.constraints import ConstraintSet
@@ -112,6 +113,9 @@ class RobustSettings:
         if isinstance(self.samples, bool) or not isinstance(self.samples, int) \
                 or self.samples < 2:
             raise InputError(src, "samples", self.samples, "must be a whole number >= 2")
+        check_count(src, "samples", self.samples, MAX_ROBUST_SAMPLES, least=2,
+                    reason="every design of every generation is evaluated over all of them; "
+                           "the quantile has long converged")
         if (self.quantile is None) == (self.k_sigma is None):
             raise InputError(src, "quantile/k_sigma", (self.quantile, self.k_sigma),
                              "give exactly one of quantile and k_sigma")

@@ -23,7 +23,9 @@ from hardpoint.io.checks import (
     check_count,
     check_drive,
     check_drive_memory,
+    check_drive_seeds,
     check_optimization,
+    check_robust_samples,
     check_sweep_memory,
     check_travel_points,
 )
@@ -268,6 +270,8 @@ class OptimizeOptions:
                                  getattr(self, key), f"must be >= {least}")
         check_optimization(self.population, self.generations, self.restarts)
         check_sweep_memory(self.population, self.travel.points, "command line", "population")
+        if self.robust is not None:
+            check_robust_samples(self.robust.samples, self.population)
         if self.variables.strip() != "selected" and self.selection_file is not None:
             raise InputError("command line", "--selection", str(self.selection_file),
                              "only used with --variables selected")
@@ -329,6 +333,14 @@ class DriveWearOptions:
     drive: DriveSettings
     travel: Travel = field(default_factory=Travel)
     camber_mode: str = d.CAMBER_MODE
+
+    def __post_init__(self) -> None:
+        # the bounds of the command line and the study file (hardpoint.io.checks)
+        drive = self.drive
+        check_drive(drive.distance_km, drive.speed_kmh, "options",
+                    keys=("drive.distance_km", "drive.speed_kmh"))
+        check_drive_seeds(len(drive.seeds), "options", "drive.seeds")
+        check_drive_memory(drive.distance_km, "options", "drive.distance_km")
 
 
 @dataclass(frozen=True)
