@@ -1670,3 +1670,59 @@ def test_audit5_robust_memory_is_estimated_before_the_search() -> None:
                                          r"100000: .*of memory"):
         check_robust_samples(100_000, max(4, available // 10 ** 7), "study.toml",
                              "optimization.robust.samples")
+
+
+# ---------------------------------------------------------------- audit 6: resume elsewhere
+# `study --resume` into the folder of another study reran stages 1-4 and replaced its
+# sweep.csv before the travel mismatch was reported.
+
+TINY_STUDY = """\
+[travel]
+min_mm = -60.0
+max_mm = 60.0
+points = 9
+[optimization]
+mode = "exact"
+population = 8
+generations = 1
+restarts = 1
+feasibility_starts = 0
+build_ready = false
+[drive]
+enabled = false
+[analyses]
+enabled = false
+"""
+
+
+def _hashes(folder: Path) -> dict[str, str]:
+    import hashlib
+
+    return {p.relative_to(folder).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+@pytest.mark.slow
+def test_audit6_resume_into_another_studys_folder_changes_nothing(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    first, other = tmp_path / "first.toml", tmp_path / "other.toml"
+    first.write_text(TINY_STUDY)
+    other.write_text(TINY_STUDY.replace("max_mm = 60.0", "max_mm = 50.0"))
+    out = tmp_path / "o"
+    status, _out, err = run(capsys, "study", first, "--out", out, "--figure-workers", "0")
+    assert status == 0, err
+    before = _hashes(out)
+    stamps = {p: p.stat().st_mtime_ns for p in out.rglob("*")}
+    t0 = time.perf_counter()
+    line = refused(capsys, "study", other, "--out", out, "--resume", "--figure-workers", "0")
+    assert time.perf_counter() - t0 < 10.0  # refused before any stage
+    assert "--resume" in line and "travel_max_mm = 60.0 there, 50.0 here" in line
+    assert _hashes(out) == before
+    assert {p: p.stat().st_mtime_ns for p in out.rglob("*")} == stamps
+    manifest = json.loads((out / MANIFEST_NAME).read_text())
+    assert manifest["settings"]["travel_max_mm"] == 60.0  # what the check compares with
+    # the study's own file resumes (more generations may be asked for)
+    first.write_text(TINY_STUDY.replace("generations = 1", "generations = 2"))
+    status, _out, err = run(capsys, "study", first, "--out", out, "--resume",
+                            "--figure-workers", "0")
+    assert status == 0, err

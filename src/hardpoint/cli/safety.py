@@ -15,7 +15,7 @@ from typing import Any
 from hardpoint.errors import InputError
 from hardpoint.io.checks import prepare_output_file, prepare_output_folder
 from hardpoint.io.lock import lock_folder
-from hardpoint.io.manifest import MANIFEST_NAME, OutputSet, fingerprint
+from hardpoint.io.manifest import MANIFEST_NAME, OutputSet, check_resume, fingerprint
 
 
 def output_folder(args: argparse.Namespace) -> Path | None:
@@ -61,6 +61,27 @@ def settings_of(args: argparse.Namespace) -> dict[str, Any]:
     skip = {"func", "out", "force", "no_progress", "resume", "trust_checkpoint"}
     return {k: v for k, v in sorted(vars(args).items())
             if k not in skip and not k.startswith("_")}
+
+
+RESUMABLE = ("generations", "checkpoint_every")
+"""Study settings a ``study --resume`` may change (it continues with more generations)."""
+
+
+def _recorded_settings(args: argparse.Namespace) -> dict[str, Any] | None:
+    """The settings a resumable command records in its manifest: a study's settings, as
+    its study file (or preset) gives them, without where the file lies; else None."""
+    if args.command != "study":
+        return None
+    import dataclasses
+
+    from hardpoint.cli.study import settings_from_args
+
+    settings = settings_from_args(args)
+    values = dataclasses.asdict(settings)
+    values.pop("source", None)
+    if settings.corner_file is not None:  # the corner's content, wherever it lies
+        values["corner_file"] = fingerprint({}, [settings.corner_file])
+    return values
 
 
 def resume_command(args: argparse.Namespace, argv: Sequence[str]) -> str:
@@ -137,9 +158,15 @@ def run_command(args: argparse.Namespace, argv: Sequence[str]) -> int:
     try:
         if lock.note is not None:
             print(f"hardpoint {args.command}: note: {lock.note}", file=sys.stderr)
+        recorded = _recorded_settings(args)
+        if recorded is not None and getattr(args, "resume", False) is True:
+            # before anything is written: a resume into another study's folder would
+            # rerun its stages over the files there
+            check_resume(folder, args.command, recorded, RESUMABLE)
         outputs = OutputSet.begin(folder, args.command, argv,
                                   fingerprint(settings_of(args), _inputs(args)),
-                                  force=bool(getattr(args, "force", False)))
+                                  force=bool(getattr(args, "force", False)),
+                                  settings=recorded)
         status = 1
         try:
             status = int(args.func(args))

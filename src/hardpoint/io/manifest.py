@@ -80,10 +80,14 @@ class OutputSet:
     notes: list[str] = field(default_factory=list)
     before: Snapshot = field(default_factory=dict)
     previous: dict[str, Any] | None = None
+    settings: dict[str, Any] | None = None
+    """The settings themselves (JSON-able after ``str``), recorded for a command that can
+    resume (``study``), so that a resume with other settings is named before any work."""
 
     @classmethod
     def begin(cls, folder: Path, command: str, argv: Sequence[str], settings_fingerprint: str,
-              *, force: bool = False, key: str = "--out") -> OutputSet:
+              *, force: bool = False, key: str = "--out",
+              settings: dict[str, Any] | None = None) -> OutputSet:
         """Check the folder's earlier manifest and write an incomplete one."""
         previous = read_manifest(folder)
         if previous is not None and previous.get("command") != command and not force:
@@ -92,7 +96,7 @@ class OutputSet:
                              f"({folder / MANIFEST_NAME}); its files would be overwritten: "
                              "give another folder or add --force")
         out = cls(folder, command, list(argv), settings_fingerprint, before=snapshot(folder),
-                  previous=previous)
+                  previous=previous, settings=settings)
         out._write(complete=False, files=[])
         return out
 
@@ -122,7 +126,41 @@ class OutputSet:
             "fingerprint": self.settings_fingerprint, "complete": complete,
             "files": files, "stale": stale, "defaulted": defaulted or [],
         }
+        if self.settings is not None:
+            data["settings"] = json.loads(json.dumps(self.settings, sort_keys=True,
+                                                     default=str))
         write_json(self.folder / MANIFEST_NAME, data)
 
 
-__all__ = ["MANIFEST_NAME", "OutputSet", "fingerprint", "read_manifest", "snapshot"]
+def check_resume(folder: Path, command: str, settings: dict[str, Any],
+                 resumable: Sequence[str] = (), key: str = "--resume") -> None:
+    """Refuse to resume in ``folder`` with ``settings`` other than those its manifest
+    records (only the keys in ``resumable`` may differ, e.g. more generations), naming the
+    first differing setting. Nothing is written: call it before :meth:`OutputSet.begin`.
+
+    A folder without a manifest, or with one of an older hardpoint that recorded no
+    settings, is not checked here.
+
+    Raises
+    ------
+    InputError
+        If a setting differs.
+    """
+    previous = read_manifest(folder)
+    if previous is None or previous.get("command") != command:
+        return
+    recorded = previous.get("settings")
+    if not isinstance(recorded, dict):
+        return
+    now = json.loads(json.dumps(settings, sort_keys=True, default=str))
+    for name in sorted(set(recorded) | set(now)):
+        if name in resumable or recorded.get(name) == now.get(name):
+            continue
+        raise InputError("command line", key, str(folder),
+                         f"holds a study with other settings: {name} = "
+                         f"{recorded.get(name)!r} there, {now.get(name)!r} here; resume "
+                         "with the study file of that folder or give another --out")
+
+
+__all__ = ["MANIFEST_NAME", "OutputSet", "check_resume", "fingerprint", "read_manifest",
+           "snapshot"]
