@@ -1726,3 +1726,34 @@ def test_audit6_resume_into_another_studys_folder_changes_nothing(
     status, _out, err = run(capsys, "study", first, "--out", out, "--resume",
                             "--figure-workers", "0")
     assert status == 0, err
+
+
+# ---------------------------------------------------------------- audit 11: defaults in a study
+# A study of a Chrono file (no vehicle, wheel or tyre data) ran to the end on hardpoint's generic
+# defaults (gravity, 1000 kg, tyre stiffness, radii) and neither the terminal nor the report
+# said so; `hardpoint import` of the same file listed them.
+
+@pytest.mark.slow
+def test_audit11_a_study_of_a_chrono_file_says_what_it_defaulted(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    sedan = tmp_path / "sedan.json"
+    status, _out, err = run(capsys, "export", "--preset", "lunar-rover", "--to", sedan)
+    assert status == 0, err
+    assert '"Template": "DoubleWishbone"' in sedan.read_text()
+    study = tmp_path / "study.toml"
+    study.write_text('[corner]\nfile = "sedan.json"\n' + TINY_STUDY)
+    status, _out, err = run(capsys, "study", study, "--out", tmp_path / "o",
+                            "--figure-workers", "0")
+    assert status == 0, err
+    notes = [ln for ln in err.splitlines() if "note: not in the file" in ln]
+    assert len(notes) == 1 and notes[0].startswith(f"{sedan}: note: ")  # one line, the file
+    for value in ("vehicle.gravity_m_s2 = 9.80665", "vehicle.curb_mass_kg = 1000",
+                  "wheel.unloaded_radius_mm = ", "tyre.radial_stiffness_n_per_m = "):
+        assert value in notes[0]
+    manifest = json.loads((tmp_path / "o" / MANIFEST_NAME).read_text())
+    assert any("vehicle.gravity_m_s2 = 9.80665" in d for d in manifest["defaulted"])
+    html = (tmp_path / "o" / "report.html").read_text()
+    assert "defaulted: not in the file" in html and "vehicle.gravity_m_s2 = 9.80665" in html
+    # the commands that read a corner say it too, as `import` does
+    status, _out, err = run(capsys, "sweep", sedan, "--out", tmp_path / "s", *FAST)
+    assert status == 0 and "vehicle.gravity_m_s2 = 9.80665" in err

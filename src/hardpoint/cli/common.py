@@ -182,8 +182,8 @@ def space_from_args(args: argparse.Namespace) -> SpaceOptions:
 
 
 def other_corner(spec: str, key: str = "--compare") -> Corner:
-    """A second corner: a preset name or a corner file."""
-    from hardpoint.io import read_corner
+    """A second corner: a preset name or a corner file (the reader's notes are printed)."""
+    from hardpoint.io import import_corner
     from hardpoint.io.corner_file import load_preset
 
     if spec in PRESETS:
@@ -191,4 +191,7 @@ def other_corner(spec: str, key: str = "--compare") -> Corner:
     if not Path(spec).exists():
         raise InputError("command line", key, spec,
                          f"neither a corner file nor a preset ({', '.join(PRESETS)})")
-    return read_corner(spec)
+    imported = import_corner(spec)
+    for note in imported.notes:  # defaulted data is said, as for FILE
+        print(f"{spec}: note: {note}", file=sys.stderr)
+    return imported.corner

@@ -104,6 +104,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"wrote {args.init}: edit it, then run hardpoint study {args.init}")
         return 0
     settings = settings_from_args(args)
+    import sys
+
+    for note in settings.corner_notes():  # defaulted data first of all, as `import` says it
+        print(f"{settings.corner_file}: note: {note}", file=sys.stderr)
+    args._defaulted = list(settings.defaulted())  # for manifest.json
     if args.figure_workers < 0:
         raise InputError("command line", "--figure-workers", args.figure_workers,
                          "must be 0 or more")

@@ -103,6 +103,11 @@ def _check_value(source: str, key: str, value: float) -> None:
         raise InputError(source, key, value, "must be > 0")
 
 
+def _value_text(value: object) -> str:
+    """A defaulted value as the note shows it (``9.80665``, ``1000``, ``4``)."""
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
 def build_corner(source: str, format: str, points: np.ndarray, name: str, data: FileData,
                  defaults: Corner | None, notes: list[str], *,
                  skip_checks: tuple[str, ...] = (), reading: str = "",
@@ -141,7 +146,8 @@ def build_corner(source: str, format: str, points: np.ndarray, name: str, data: 
         for key, value in read.items():
             _check_value(data.where.get(f"{section}.{key}", source), f"{section}.{key}", value)
         parts[section] = dataclasses.replace(obj, **read)
-        defaulted += [f"{section}.{f.name}" for f in dataclasses.fields(obj)
+        defaulted += [f"{section}.{f.name} = {_value_text(getattr(obj, f.name))}"
+                      for f in dataclasses.fields(obj)
                       if f.name not in read and getattr(obj, f.name) is not None]
     wheel: Wheel = parts["wheel"]
     vehicle: Vehicle = parts["vehicle"]

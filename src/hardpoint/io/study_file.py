@@ -341,6 +341,20 @@ class StudySettings:
         assert self.corner_preset is not None
         return load_preset(self.corner_preset)
 
+    def corner_notes(self) -> tuple[str, ...]:
+        """What the reader of the study's corner file has to say (ignored or mirrored
+        points, defaulted data); none for a preset."""
+        if self.corner_file is None:
+            return ()
+        from hardpoint.io import import_corner
+
+        return import_corner(self.corner_file).notes
+
+    def defaulted(self) -> tuple[str, ...]:
+        """The notes listing the values the corner file lacks and hardpoint defaulted
+        (e.g. a Chrono file carries no vehicle, wheel or tyre data)."""
+        return tuple(n for n in self.corner_notes() if "default" in n)
+
     @property
     def tyre_mode(self) -> str:
         """Old name of :attr:`camber_mode` (kept for one release)."""

@@ -1018,9 +1018,11 @@ def appendix(results: StudyResults, stage_times: Sequence[tuple[str, float]]
         data_rows += [[f"{section}.{f.name}", f"{getattr(obj, f.name):g}"
                        if isinstance(getattr(obj, f.name), float) else str(getattr(obj, f.name))]
                       for f in dataclasses.fields(obj) if getattr(obj, f.name) is not None]
+    defaulted = [report.Text(f"defaulted: {note}") for note in s.defaulted()]
     return report.Section("Appendix: corner, settings and run", [
         report.Text(f"Study {s.source}; corner {s.corner_label}. Frame: x rearward, y right, "
                     "z up (left corner); mm and degrees."),
+        *defaulted,
         report.table("Hardpoints of the baseline, mm", points, default_format="{:.3f}"),
         report.Table("Wheel, vehicle and tyre data", ["key", "value"], data_rows),
         report.Table("Study settings", ["setting", "value"], settings_rows),
