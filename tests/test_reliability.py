@@ -14,6 +14,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -1757,3 +1758,102 @@ def test_audit11_a_study_of_a_chrono_file_says_what_it_defaulted(
     # the commands that read a corner say it too, as `import` does
     status, _out, err = run(capsys, "sweep", sedan, "--out", tmp_path / "s", *FAST)
     assert status == 0 and "vehicle.gravity_m_s2 = 9.80665" in err
+
+
+# ---------------------------------------------------------------- audit 10: smaller items
+# (a) a file name with a newline became a corner name hardpoint could not read back; (b) a
+# --scheduler that is no Dask scheduler hung past the 10 s timeout or reported "out of
+# memory"; (c) --workers 1000 on 2 cores was accepted; (d) --resume X --out Y wrote Y; (e) an
+# XLSX formula without a cached value was an empty cell of no name.
+
+@pytest.mark.parametrize("fmt", ["adams", "chrono", "csv"])
+def test_audit10a_a_file_name_is_checked_as_a_name(tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture[str],
+                                                   fmt: str) -> None:
+    path = _rover_file(tmp_path, fmt, name="front\nleft")
+    line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
+    assert "name (the file's name)" in line and "control characters" in line
+
+
+def _listener(reply: bytes | None) -> tuple[int, Any]:
+    """A loopback TCP server that accepts and says nothing (``reply`` None) or sends
+    ``reply``; returns its port and a function that stops it."""
+    import socket
+    import threading
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(8)
+    server.settimeout(0.2)
+    stop = threading.Event()
+    held: list[socket.socket] = []
+
+    def serve() -> None:
+        while not stop.is_set():
+            try:
+                conn, _ = server.accept()
+            except OSError:
+                continue
+            held.append(conn)
+            if reply is not None:
+                conn.sendall(reply)
+
+    thread = threading.Thread(target=serve, daemon=True)
+    thread.start()
+
+    def close() -> None:
+        stop.set()
+        thread.join(2.0)
+        for conn in held:
+            conn.close()
+        server.close()
+    return server.getsockname()[1], close
+
+
+@pytest.mark.parametrize("reply", [None, b"\xff" * 64, b"HTTP/1.1 400 Bad Request\r\n\r\n"])
+def test_audit10b_a_listener_that_is_not_dask_is_named_within_the_timeout(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], reply: bytes | None) -> None:
+    pytest.importorskip("distributed")
+    from hardpoint.executor import CONNECT_TIMEOUT_S
+
+    port, close = _listener(reply)
+    try:
+        t0 = time.perf_counter()
+        line = refused(capsys, "sensitivity", "--preset", "lunar-rover", "--scheduler",
+                       f"tcp://127.0.0.1:{port}", "--out", tmp_path / "o")
+        assert time.perf_counter() - t0 < CONNECT_TIMEOUT_S + 5.0
+    finally:
+        close()
+    assert "not a Dask scheduler" in line and f"tcp://127.0.0.1:{port}" in line
+    assert "memory" not in line
+
+
+def test_audit10c_too_many_workers_are_refused_with_the_limit(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from hardpoint.io.checks import MAX_WORKERS_PER_CORE
+
+    limit = MAX_WORKERS_PER_CORE * (os.cpu_count() or 1)
+    line = refused(capsys, "sensitivity", "--preset", "lunar-rover", "--workers",
+                   str(limit + 1), "--out", tmp_path / "o")
+    assert f"--workers = {limit + 1}" in line and f"must be <= {limit:,}" in line
+    assert f"{MAX_WORKERS_PER_CORE} x the" in line
+
+
+def test_audit10d_resume_and_another_out_are_refused(tmp_path: Path,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    line = refused(capsys, "optimize", "--preset", "lunar-rover", "--resume", tmp_path / "x",
+                   "--out", tmp_path / "y")
+    assert "--out" in line and f"differs from --resume {tmp_path / 'x'}" in line
+    assert not (tmp_path / "y").exists()
+
+
+def test_audit10e_a_formula_without_a_cached_value_names_the_cell(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import openpyxl
+
+    path = _rover_file(tmp_path, "xlsx")
+    book = openpyxl.load_workbook(path)
+    book.worksheets[0].cell(row=3, column=2).value = "=B2+320"  # no cached value written
+    book.save(path)
+    line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
+    assert "cell B3" in line and "'=B2+320'" in line and "formula without a computed" in line

@@ -156,8 +156,11 @@ class DaskExecutor:
                              "expected a scheduler address such as tcp://host:8786")
         from dask.distributed import Client
 
+        _probe_scheduler(address, timeout_s)
         try:
             client = Client(address, timeout=timeout_s)
+        except MemoryError:  # a reply read as a frame of absurd length
+            raise ExecutorError(_not_dask(address, "its answer is not Dask's")) from None
         except (TypeError, ValueError) as exc:  # tls:// without certificates, a bad address
             tls = " (a tls:// scheduler needs TLS certificates, which hardpoint does not take: " \
                 "use a tcp:// scheduler on a trusted network)" if "TLS" in str(exc) else ""
@@ -211,6 +214,61 @@ class DaskExecutor:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+MAX_HANDSHAKE_BYTES = 64 * 1024 * 1024
+"""Largest first message a Dask scheduler sends (its handshake is a few hundred bytes)."""
+
+
+def _not_dask(address: str, why: str) -> str:
+    return (f"the listener at {address} is not a Dask scheduler ({why}); give the address "
+            "`dask scheduler` prints (tcp://host:8786), or run without --scheduler")
+
+
+def _probe_scheduler(address: str, timeout_s: float) -> None:
+    """Check, within ``timeout_s``, that a ``tcp://`` address answers as a Dask scheduler
+    does: on a new connection it sends its handshake first, a message whose 8-byte length
+    prefix is small. A listener that says nothing (which would hang the client past its
+    timeout) or sends something else (which it would read as a frame of absurd length) is
+    refused here; a closed port is left to the client's own message."""
+    import socket
+    import struct
+    from urllib.parse import urlsplit
+
+    if not address.startswith("tcp://"):
+        return
+    try:
+        parts = urlsplit(address)
+        host, port = parts.hostname, parts.port
+    except ValueError:
+        raise InputError("command line", "--scheduler", address,
+                         "expected a scheduler address such as tcp://host:8786") from None
+    if not host or port is None:
+        raise InputError("command line", "--scheduler", address,
+                         "expected a scheduler address such as tcp://host:8786")
+    deadline = time.monotonic() + timeout_s
+    try:
+        sock = socket.create_connection((host, port), timeout=timeout_s)
+    except OSError:
+        return  # nothing listens there: the client says so, with its timeout
+    with sock:
+        prefix = b""
+        try:
+            while len(prefix) < 8:
+                sock.settimeout(max(0.01, deadline - time.monotonic()))
+                chunk = sock.recv(8 - len(prefix))
+                if not chunk:
+                    raise ExecutorError(_not_dask(address, "it closed the connection "
+                                                           "without a handshake"))
+                prefix += chunk
+        except TimeoutError:
+            raise ExecutorError(_not_dask(address, f"no handshake within {timeout_s:g} s"
+                                          )) from None
+        except OSError as exc:
+            raise ExecutorError(_not_dask(address, f"{type(exc).__name__}: {exc}")) from None
+    (length,) = struct.unpack("Q", prefix)  # as distributed.comm.tcp packs it
+    if not 0 < length <= MAX_HANDSHAKE_BYTES:
+        raise ExecutorError(_not_dask(address, "its answer is not Dask's"))
 
 
 def make_executor(workers: int | None = None, scheduler: str | None = None

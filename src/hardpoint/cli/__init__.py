@@ -156,7 +156,9 @@ def _main(argv: Sequence[str] | None, terminated: list[int]) -> int:
     except HardpointError as exc:
         corner_file = getattr(args, "file", None)
         where = f"{corner_file}: " if isinstance(exc, KinematicsError) and corner_file else ""
-        print(f"{_name(args)}: error: {where}{exc}", file=sys.stderr)
+        # one line, even when a path in it holds a newline
+        text = f"{where}{exc}".replace("\r", "\\r").replace("\n", "\\n")
+        print(f"{_name(args)}: error: {text}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
         from hardpoint.cli import safety

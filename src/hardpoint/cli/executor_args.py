@@ -26,7 +26,10 @@ def add_executor_args(parser: argparse.ArgumentParser) -> None:
 def executor_from_args(args: argparse.Namespace) -> InProcessExecutor | DaskExecutor:
     """The executor the arguments ask for (close it when done)."""
     from hardpoint.executor import make_executor
+    from hardpoint.io.checks import check_workers
 
     if args.workers is not None and args.workers < 1:
         raise InputError("command line", "--workers", args.workers, "must be >= 1")
+    if args.workers is not None:
+        check_workers(args.workers)  # at most MAX_WORKERS_PER_CORE x the cores
     return make_executor(args.workers, args.scheduler)

@@ -103,6 +103,13 @@ def check_input_files(args: argparse.Namespace) -> None:
     resume = getattr(args, "resume", None)
     if getattr(args, "trust_checkpoint", False) and not resume:
         raise InputError("command line", "--trust-checkpoint", True, "only with --resume")
+    out = getattr(args, "out", None)
+    if isinstance(resume, Path) and isinstance(out, Path) and \
+            out.resolve() != resume.resolve():
+        raise InputError("command line", "--out", str(out),
+                         f"differs from --resume {resume}: a resumed run continues in the "
+                         "folder of its checkpoint; give --resume alone (or the same "
+                         "folder to both)")
     if isinstance(resume, Path):
         from hardpoint.optim.nsga2 import CHECKPOINT_NAME, find_checkpoint, read_checkpoint
 

@@ -11,7 +11,7 @@ from hardpoint.corner import Corner
 from hardpoint.errors import InputError
 from hardpoint.io import adams, chrono, table
 from hardpoint.io import corner_file as _corner_file
-from hardpoint.io.checks import check_input_file
+from hardpoint.io.checks import check_input_file, check_name
 from hardpoint.io.files import (
     loads_toml,
     not_utf8,
@@ -34,7 +34,11 @@ LEGACY_TEXT_FORMATS = ("adams", "csv")
 
 
 def _name_of(source: str) -> str:
-    return Path(source).stem if source and not source.startswith("<") else "corner"
+    """The corner's name from the file's name, checked as a name in a file is (no control
+    characters such as a newline, at most :data:`~hardpoint.io.checks.MAX_NAME_LENGTH`)."""
+    if not source or source.startswith("<"):
+        return "corner"
+    return check_name(source, "name (the file's name)", Path(source).stem)
 
 
 def _check_format(format: str, source: str) -> str:

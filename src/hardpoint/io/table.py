@@ -269,7 +269,36 @@ def parse_xlsx(data: bytes, source: str = "<xlsx>", *, side: str | None = None,
             records.append((where, list(row)))
     finally:
         book.close()
+    if any(c is None for _, cells in records for c in cells[:4]):
+        _check_formulas(data, source, title)
     return _rows(records, source, units, side, defaults, name, "xlsx", skip_checks)
+
+
+def _check_formulas(data: bytes, source: str, title: str) -> None:
+    """Refuse a cell holding a formula without a cached value (a workbook written by a
+    program that computes no formulas), naming the cell: its value would be read as empty."""
+    import openpyxl
+
+    with_formulas = openpyxl.load_workbook(io.BytesIO(data), read_only=True, data_only=False)
+    values = openpyxl.load_workbook(io.BytesIO(data), read_only=True, data_only=True)
+    try:
+        for n, (f_row, v_row) in enumerate(zip(with_formulas.worksheets[0].iter_rows(),
+                                               values.worksheets[0].iter_rows(), strict=False)):
+            if n >= MAX_TABLE_ROWS:
+                break
+            for f_cell, v_cell in zip(f_row, v_row, strict=False):
+                formula = getattr(f_cell, "value", None)
+                if isinstance(formula, str) and formula.startswith("=") \
+                        and getattr(v_cell, "value", None) is None:
+                    cell = getattr(f_cell, "coordinate", "?")
+                    raise InputError(f"{source}, sheet {title!r} cell {cell}", "cell",
+                                     formula[:40], "a formula without a computed value "
+                                     "(the program that wrote the workbook computes no "
+                                     "formulas): open and save it in a spreadsheet program, "
+                                     "or type the number")
+    finally:
+        with_formulas.close()
+        values.close()
 
 
 def dumps_csv(corner: Corner) -> str:
