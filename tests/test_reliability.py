@@ -1843,7 +1843,18 @@ def test_audit10d_resume_and_another_out_are_refused(tmp_path: Path,
                                                      capsys: pytest.CaptureFixture[str]) -> None:
     line = refused(capsys, "optimize", "--preset", "lunar-rover", "--resume", tmp_path / "x",
                    "--out", tmp_path / "y")
-    assert "--out" in line and f"differs from --resume {tmp_path / 'x'}" in line
+    assert f"--out {tmp_path / 'y'} differs from --resume {tmp_path / 'x'}" in line
+    assert not (tmp_path / "y").exists()
+    # with a checkpoint in X, the line names --out
+    from hardpoint.optim.nsga2 import CHECKPOINT_NAME
+
+    status, _out, err = run(capsys, "optimize", "--preset", "lunar-rover", "--pop", "8",
+                            "--gen", "2", "--checkpoint-every", "1", "--variables",
+                            "lca_outer.z", *FAST, "--out", tmp_path / "x")
+    assert status == 0 and (tmp_path / "x" / CHECKPOINT_NAME).is_file(), err
+    line = refused(capsys, "optimize", "--preset", "lunar-rover", "--resume", tmp_path / "x",
+                   "--out", tmp_path / "y")
+    assert f"--out = '{tmp_path / 'y'}': --out {tmp_path / 'y'} differs" in line
     assert not (tmp_path / "y").exists()
 
 

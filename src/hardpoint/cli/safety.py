@@ -104,12 +104,11 @@ def check_input_files(args: argparse.Namespace) -> None:
     if getattr(args, "trust_checkpoint", False) and not resume:
         raise InputError("command line", "--trust-checkpoint", True, "only with --resume")
     out = getattr(args, "out", None)
-    if isinstance(resume, Path) and isinstance(out, Path) and \
-            out.resolve() != resume.resolve():
-        raise InputError("command line", "--out", str(out),
-                         f"differs from --resume {resume}: a resumed run continues in the "
-                         "folder of its checkpoint; give --resume alone (or the same "
-                         "folder to both)")
+    other_out = isinstance(resume, Path) and isinstance(out, Path) and \
+        out.resolve() != resume.resolve()
+    elsewhere = (f"--out {out} differs from --resume {resume}: a resumed run continues in "
+                 "the folder of its checkpoint; give --resume alone (or the same folder to "
+                 "both)")
     if isinstance(resume, Path):
         from hardpoint.optim.nsga2 import CHECKPOINT_NAME, find_checkpoint, read_checkpoint
 
@@ -119,9 +118,12 @@ def check_input_files(args: argparse.Namespace) -> None:
         if found is None:
             raise InputError("command line", "--resume", str(resume),
                              f"no checkpoint there ({resume / CHECKPOINT_NAME}); give the "
-                             "--out folder of an interrupted optimize run")
+                             "--out folder of an interrupted optimize run"
+                             + (f" (and {elsewhere})" if other_out else ""))
         if found.suffix == ".npz":
             read_checkpoint(resume)
+        if other_out:
+            raise InputError("command line", "--out", str(out), elsewhere)
     selection = getattr(args, "selection", None)
     if isinstance(selection, Path):
         from hardpoint.doe.sensitivity import Selection
@@ -156,6 +158,7 @@ def run_command(args: argparse.Namespace, argv: Sequence[str]) -> int:
     folder = output_folder(args)
     if folder is None:
         return int(args.func(args))
+    recorded = _recorded_settings(args)  # a broken study file is refused before any folder
     existed = folder.exists()
     prepare_output_folder(folder)
     remove = False
@@ -165,7 +168,6 @@ def run_command(args: argparse.Namespace, argv: Sequence[str]) -> int:
     try:
         if lock.note is not None:
             print(f"hardpoint {args.command}: note: {lock.note}", file=sys.stderr)
-        recorded = _recorded_settings(args)
         if recorded is not None and getattr(args, "resume", False) is True:
             # before anything is written: a resume into another study's folder would
             # rerun its stages over the files there
