@@ -14,6 +14,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -1599,3 +1600,271 @@ def test_audit4_folder_or_fifo_without_extension_is_one_line(
     out = ["--out", tmp_path / "o", *FAST] if command == "sweep" else []
     assert "is a folder, not a file" in refused(capsys, command, folder, *out)
     assert "not a regular file" in refused(capsys, command, fifo, *out)
+
+
+# ---------------------------------------------------------------- audit 5: one table of bounds
+# A study file's [drive] took speed_kmh = 1e6 (a tyre load of 10 MN) and distance_km = 150
+# (the command line's limit is 100); robust samples = 10**9 failed after seconds with a memory
+# message naming no key; 100 000 seeds, a 200 000-term objective and a constraint given twice
+# ("Cs" and "Cs ") were accepted.
+
+_HUGE_SUM = " + ".join(["Cs"] * 200_000)
+
+
+@pytest.mark.parametrize("body, key, needle", [
+    ("[drive]\nspeed_kmh = 1e6\n", "drive.speed_kmh", "[0.1, 400] km/h"),
+    ("[drive]\ndistance_km = 150\n", "drive.distance_km", "[0.01, 100] km"),
+    ("[drive]\nseeds = [" + ", ".join(map(str, range(100_000))) + "]\n", "drive.seeds",
+     "must be <= 1,000"),
+    ("[optimization]\nrobust = { samples = 1000000000 }\n", "optimization.robust.samples",
+     "must be <= 100,000"),
+    ("[optimization]\nrestarts = 1000000\n", "optimization.restarts", "must be <= 100"),
+    (f'[objectives]\nexpressions = ["{_HUGE_SUM}"]\n[optimization]\nweights = [1.0]\n',
+     "objectives.expressions", "more than 100 terms"),
+    ('[objectives]\nexpressions = [' + ", ".join(['"W"'] * 11) + "]\n",
+     "objectives.expressions", "must be <= 10"),
+    ('[constraints]\nCs = [-4.0, -3.0]\n"Cs " = [-9.0, 9.0]\n', "constraints.Cs ",
+     "the same constraint as 'Cs'"),
+])
+def test_audit5_study_file_has_the_bounds_of_the_command_line(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], body: str, key: str,
+        needle: str) -> None:
+    from hardpoint.io.study_file import load as load_study
+
+    study = tmp_path / "study.toml"
+    study.write_text(body)
+    with pytest.raises(InputError) as info:  # the library refuses it at load ...
+        load_study(study)
+    assert info.value.key == key
+    t0 = time.perf_counter()
+    line = refused(capsys, "study", study, "--out", tmp_path / "o")  # ... and so does the CLI
+    assert time.perf_counter() - t0 < 10.0
+    assert f"{study}: {key} = " in line and needle in line and len(line) < 400
+    assert not (tmp_path / "o").exists()
+
+
+def test_audit5_the_api_has_the_same_bounds(tmp_path: Path) -> None:
+    from hardpoint.io.study_file import DriveSettings
+    from hardpoint.optim.robust import RobustSettings
+    from hardpoint.pipeline.options import DriveWearOptions
+
+    with pytest.raises(InputError, match=r"drive\.speed_kmh = 1000000\.0: must be in"):
+        DriveWearOptions(DriveSettings(speed_kmh=1e6))
+    with pytest.raises(InputError, match=r"drive\.seeds = 100000: must be <= 1,000"):
+        DriveWearOptions(DriveSettings(seeds=tuple(range(100_000))))
+    with pytest.raises(InputError, match=r"samples = 1000000000: must be <= 100,000"):
+        RobustSettings(samples=10 ** 9)
+    from hardpoint.expressions import parse_expression
+
+    with pytest.raises(InputError, match="more than 100 terms") as info:
+        parse_expression(_HUGE_SUM)
+    assert len(str(info.value)) < 300
+
+
+def test_audit5_robust_memory_is_estimated_before_the_search() -> None:
+    from hardpoint.io.checks import available_memory_bytes, check_robust_samples
+
+    available = available_memory_bytes()
+    assert available is not None
+    check_robust_samples(32, 100)  # the default
+    with pytest.raises(InputError, match=r"study\.toml: optimization\.robust\.samples = "
+                                         r"100000: .*of memory"):
+        check_robust_samples(100_000, max(4, available // 10 ** 7), "study.toml",
+                             "optimization.robust.samples")
+
+
+# ---------------------------------------------------------------- audit 6: resume elsewhere
+# `study --resume` into the folder of another study reran stages 1-4 and replaced its
+# sweep.csv before the travel mismatch was reported.
+
+TINY_STUDY = """\
+[travel]
+min_mm = -60.0
+max_mm = 60.0
+points = 9
+[optimization]
+mode = "exact"
+population = 8
+generations = 1
+restarts = 1
+feasibility_starts = 0
+build_ready = false
+[drive]
+enabled = false
+[analyses]
+enabled = false
+"""
+
+
+def _hashes(folder: Path) -> dict[str, str]:
+    import hashlib
+
+    return {p.relative_to(folder).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+@pytest.mark.slow
+def test_audit6_resume_into_another_studys_folder_changes_nothing(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    first, other = tmp_path / "first.toml", tmp_path / "other.toml"
+    first.write_text(TINY_STUDY)
+    other.write_text(TINY_STUDY.replace("max_mm = 60.0", "max_mm = 50.0"))
+    out = tmp_path / "o"
+    status, _out, err = run(capsys, "study", first, "--out", out, "--figure-workers", "0")
+    assert status == 0, err
+    before = _hashes(out)
+    stamps = {p: p.stat().st_mtime_ns for p in out.rglob("*")}
+    t0 = time.perf_counter()
+    line = refused(capsys, "study", other, "--out", out, "--resume", "--figure-workers", "0")
+    assert time.perf_counter() - t0 < 10.0  # refused before any stage
+    assert "--resume" in line and "travel_max_mm = 60.0 there, 50.0 here" in line
+    assert _hashes(out) == before
+    assert {p: p.stat().st_mtime_ns for p in out.rglob("*")} == stamps
+    manifest = json.loads((out / MANIFEST_NAME).read_text())
+    assert manifest["settings"]["travel_max_mm"] == 60.0  # what the check compares with
+    # the study's own file resumes (more generations may be asked for)
+    first.write_text(TINY_STUDY.replace("generations = 1", "generations = 2"))
+    status, _out, err = run(capsys, "study", first, "--out", out, "--resume",
+                            "--figure-workers", "0")
+    assert status == 0, err
+
+
+# ---------------------------------------------------------------- audit 11: defaults in a study
+# A study of a Chrono file (no vehicle, wheel or tyre data) ran to the end on hardpoint's generic
+# defaults (gravity, 1000 kg, tyre stiffness, radii) and neither the terminal nor the report
+# said so; `hardpoint import` of the same file listed them.
+
+@pytest.mark.slow
+def test_audit11_a_study_of_a_chrono_file_says_what_it_defaulted(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    sedan = tmp_path / "sedan.json"
+    status, _out, err = run(capsys, "export", "--preset", "lunar-rover", "--to", sedan)
+    assert status == 0, err
+    assert '"Template": "DoubleWishbone"' in sedan.read_text()
+    study = tmp_path / "study.toml"
+    study.write_text('[corner]\nfile = "sedan.json"\n' + TINY_STUDY)
+    status, _out, err = run(capsys, "study", study, "--out", tmp_path / "o",
+                            "--figure-workers", "0")
+    assert status == 0, err
+    notes = [ln for ln in err.splitlines() if "note: not in the file" in ln]
+    assert len(notes) == 1 and notes[0].startswith(f"{sedan}: note: ")  # one line, the file
+    for value in ("vehicle.gravity_m_s2 = 9.80665", "vehicle.curb_mass_kg = 1000",
+                  "wheel.unloaded_radius_mm = ", "tyre.radial_stiffness_n_per_m = "):
+        assert value in notes[0]
+    manifest = json.loads((tmp_path / "o" / MANIFEST_NAME).read_text())
+    assert any("vehicle.gravity_m_s2 = 9.80665" in d for d in manifest["defaulted"])
+    html = (tmp_path / "o" / "report.html").read_text()
+    assert "defaulted: not in the file" in html and "vehicle.gravity_m_s2 = 9.80665" in html
+    # the commands that read a corner say it too, as `import` does
+    status, _out, err = run(capsys, "sweep", sedan, "--out", tmp_path / "s", *FAST)
+    assert status == 0 and "vehicle.gravity_m_s2 = 9.80665" in err
+
+
+# ---------------------------------------------------------------- audit 10: smaller items
+# (a) a file name with a newline became a corner name hardpoint could not read back; (b) a
+# --scheduler that is no Dask scheduler hung past the 10 s timeout or reported "out of
+# memory"; (c) --workers 1000 on 2 cores was accepted; (d) --resume X --out Y wrote Y; (e) an
+# XLSX formula without a cached value was an empty cell of no name.
+
+@pytest.mark.parametrize("fmt", ["adams", "chrono", "csv"])
+def test_audit10a_a_file_name_is_checked_as_a_name(tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture[str],
+                                                   fmt: str) -> None:
+    path = _rover_file(tmp_path, fmt, name="front\nleft")
+    line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
+    assert "name (the file's name)" in line and "control characters" in line
+
+
+def _listener(reply: bytes | None) -> tuple[int, Any]:
+    """A loopback TCP server that accepts and says nothing (``reply`` None) or sends
+    ``reply``; returns its port and a function that stops it."""
+    import socket
+    import threading
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(8)
+    server.settimeout(0.2)
+    stop = threading.Event()
+    held: list[socket.socket] = []
+
+    def serve() -> None:
+        while not stop.is_set():
+            try:
+                conn, _ = server.accept()
+            except OSError:
+                continue
+            held.append(conn)
+            if reply is not None:
+                conn.sendall(reply)
+
+    thread = threading.Thread(target=serve, daemon=True)
+    thread.start()
+
+    def close() -> None:
+        stop.set()
+        thread.join(2.0)
+        for conn in held:
+            conn.close()
+        server.close()
+    return server.getsockname()[1], close
+
+
+@pytest.mark.parametrize("reply", [None, b"\xff" * 64, b"HTTP/1.1 400 Bad Request\r\n\r\n"])
+def test_audit10b_a_listener_that_is_not_dask_is_named_within_the_timeout(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], reply: bytes | None) -> None:
+    pytest.importorskip("distributed")
+    from hardpoint.executor import CONNECT_TIMEOUT_S
+
+    port, close = _listener(reply)
+    try:
+        t0 = time.perf_counter()
+        line = refused(capsys, "sensitivity", "--preset", "lunar-rover", "--scheduler",
+                       f"tcp://127.0.0.1:{port}", "--out", tmp_path / "o")
+        assert time.perf_counter() - t0 < CONNECT_TIMEOUT_S + 5.0
+    finally:
+        close()
+    assert "not a Dask scheduler" in line and f"tcp://127.0.0.1:{port}" in line
+    assert "memory" not in line
+
+
+def test_audit10c_too_many_workers_are_refused_with_the_limit(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from hardpoint.io.checks import MAX_WORKERS_PER_CORE
+
+    limit = MAX_WORKERS_PER_CORE * (os.cpu_count() or 1)
+    line = refused(capsys, "sensitivity", "--preset", "lunar-rover", "--workers",
+                   str(limit + 1), "--out", tmp_path / "o")
+    assert f"--workers = {limit + 1}" in line and f"must be <= {limit:,}" in line
+    assert f"{MAX_WORKERS_PER_CORE} x the" in line
+
+
+def test_audit10d_resume_and_another_out_are_refused(tmp_path: Path,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    line = refused(capsys, "optimize", "--preset", "lunar-rover", "--resume", tmp_path / "x",
+                   "--out", tmp_path / "y")
+    assert f"--out {tmp_path / 'y'} differs from --resume {tmp_path / 'x'}" in line
+    assert not (tmp_path / "y").exists()
+    # with a checkpoint in X, the line names --out
+    from hardpoint.optim.nsga2 import CHECKPOINT_NAME
+
+    status, _out, err = run(capsys, "optimize", "--preset", "lunar-rover", "--pop", "8",
+                            "--gen", "2", "--checkpoint-every", "1", "--variables",
+                            "lca_outer.z", *FAST, "--out", tmp_path / "x")
+    assert status == 0 and (tmp_path / "x" / CHECKPOINT_NAME).is_file(), err
+    line = refused(capsys, "optimize", "--preset", "lunar-rover", "--resume", tmp_path / "x",
+                   "--out", tmp_path / "y")
+    assert f"--out = '{tmp_path / 'y'}': --out {tmp_path / 'y'} differs" in line
+    assert not (tmp_path / "y").exists()
+
+
+def test_audit10e_a_formula_without_a_cached_value_names_the_cell(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import openpyxl
+
+    path = _rover_file(tmp_path, "xlsx")
+    book = openpyxl.load_workbook(path)
+    book.worksheets[0].cell(row=3, column=2).value = "=B2+320"  # no cached value written
+    book.save(path)
+    line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
+    assert "cell B3" in line and "'=B2+320'" in line and "formula without a computed" in line

@@ -15,7 +15,7 @@ from typing import Any
 from hardpoint.errors import InputError
 from hardpoint.io.checks import prepare_output_file, prepare_output_folder
 from hardpoint.io.lock import lock_folder
-from hardpoint.io.manifest import MANIFEST_NAME, OutputSet, fingerprint
+from hardpoint.io.manifest import MANIFEST_NAME, OutputSet, check_resume, fingerprint
 
 
 def output_folder(args: argparse.Namespace) -> Path | None:
@@ -63,6 +63,27 @@ def settings_of(args: argparse.Namespace) -> dict[str, Any]:
             if k not in skip and not k.startswith("_")}
 
 
+RESUMABLE = ("generations", "checkpoint_every")
+"""Study settings a ``study --resume`` may change (it continues with more generations)."""
+
+
+def _recorded_settings(args: argparse.Namespace) -> dict[str, Any] | None:
+    """The settings a resumable command records in its manifest: a study's settings, as
+    its study file (or preset) gives them, without where the file lies; else None."""
+    if args.command != "study":
+        return None
+    import dataclasses
+
+    from hardpoint.cli.study import settings_from_args
+
+    settings = settings_from_args(args)
+    values = dataclasses.asdict(settings)
+    values.pop("source", None)
+    if settings.corner_file is not None:  # the corner's content, wherever it lies
+        values["corner_file"] = fingerprint({}, [settings.corner_file])
+    return values
+
+
 def resume_command(args: argparse.Namespace, argv: Sequence[str]) -> str:
     """The command that continues (or repeats) an interrupted run."""
     words = ["hardpoint", *argv]
@@ -82,6 +103,12 @@ def check_input_files(args: argparse.Namespace) -> None:
     resume = getattr(args, "resume", None)
     if getattr(args, "trust_checkpoint", False) and not resume:
         raise InputError("command line", "--trust-checkpoint", True, "only with --resume")
+    out = getattr(args, "out", None)
+    other_out = isinstance(resume, Path) and isinstance(out, Path) and \
+        out.resolve() != resume.resolve()
+    elsewhere = (f"--out {out} differs from --resume {resume}: a resumed run continues in "
+                 "the folder of its checkpoint; give --resume alone (or the same folder to "
+                 "both)")
     if isinstance(resume, Path):
         from hardpoint.optim.nsga2 import CHECKPOINT_NAME, find_checkpoint, read_checkpoint
 
@@ -91,9 +118,12 @@ def check_input_files(args: argparse.Namespace) -> None:
         if found is None:
             raise InputError("command line", "--resume", str(resume),
                              f"no checkpoint there ({resume / CHECKPOINT_NAME}); give the "
-                             "--out folder of an interrupted optimize run")
+                             "--out folder of an interrupted optimize run"
+                             + (f" (and {elsewhere})" if other_out else ""))
         if found.suffix == ".npz":
             read_checkpoint(resume)
+        if other_out:
+            raise InputError("command line", "--out", str(out), elsewhere)
     selection = getattr(args, "selection", None)
     if isinstance(selection, Path):
         from hardpoint.doe.sensitivity import Selection
@@ -128,6 +158,7 @@ def run_command(args: argparse.Namespace, argv: Sequence[str]) -> int:
     folder = output_folder(args)
     if folder is None:
         return int(args.func(args))
+    recorded = _recorded_settings(args)  # a broken study file is refused before any folder
     existed = folder.exists()
     prepare_output_folder(folder)
     remove = False
@@ -137,9 +168,14 @@ def run_command(args: argparse.Namespace, argv: Sequence[str]) -> int:
     try:
         if lock.note is not None:
             print(f"hardpoint {args.command}: note: {lock.note}", file=sys.stderr)
+        if recorded is not None and getattr(args, "resume", False) is True:
+            # before anything is written: a resume into another study's folder would
+            # rerun its stages over the files there
+            check_resume(folder, args.command, recorded, RESUMABLE)
         outputs = OutputSet.begin(folder, args.command, argv,
                                   fingerprint(settings_of(args), _inputs(args)),
-                                  force=bool(getattr(args, "force", False)))
+                                  force=bool(getattr(args, "force", False)),
+                                  settings=recorded)
         status = 1
         try:
             status = int(args.func(args))
