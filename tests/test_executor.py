@@ -124,6 +124,23 @@ def test_unreachable_scheduler_is_a_clear_error() -> None:
         DaskExecutor.connect(address, timeout_s=1.0)
 
 
+def test_a_real_scheduler_passes_the_handshake_probe() -> None:
+    """``--scheduler`` first checks that the address speaks Dask's protocol (a listener
+    that does not is refused in one line); a real scheduler of a LocalCluster passes it
+    and runs the chunks."""
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, protocol="tcp://",
+                      dashboard_address=None) as cluster:
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        with DaskExecutor.connect(cluster.scheduler_address, timeout_s=10.0) as executor:
+            assert executor.map(_square, [3, 4]) == [9, 16]
+
+
+def _square(x: int) -> int:
+    return x * x
+
+
 def test_executor_arguments() -> None:
     assert isinstance(make_executor(), InProcessExecutor)
     with pytest.raises(Exception, match="not both"):
