@@ -522,51 +522,32 @@ def _x_of(space: DesignSpace, points: FloatArray) -> FloatArray:
     return np.array([points[variable_index(v)] for v in space.variables])
 
 
-@one_blas_thread()
-def build_ready(result: OptimizationResult, settings: BuildReadySettings | None = None, *,
-                tolerances: Tolerances | None = None, travel_mm: npt.ArrayLike | None = None,
-                weights: Sequence[float] | None = None) -> BuildReadyResult:
-    """Move the on-paper optimum of ``result`` inside its constraints by the margin its
-    build scatter needs (see the module).
+@dataclass
+class _Search:
+    """What the shift search over one or two design spaces found."""
 
-    Parameters
-    ----------
-    result : OptimizationResult
-        The nominal search; its chosen design is the start, its baseline the reference of
-        Km and the scrub guard, its constraints and objectives those of the stage.
-    settings : BuildReadySettings, optional
-    tolerances : Tolerances, optional
-        Default: the baseline's ``[tolerances]``, or uniform +/-0.5 mm everywhere.
-    travel_mm : array_like, optional
-        The stroke of the search (default +/-120 mm in 241 points).
-    weights : sequence of float, optional
-        Weights of the objectives in their own units (default: the search's).
+    found: dict[float, tuple[FloatArray, float]]
+    best_points: FloatArray
+    space: DesignSpace
+    steps: list[BuildReadyStep]
+    notes: list[str]
 
-    Returns
-    -------
-    BuildReadyResult
-    """
-    t0 = time.perf_counter()
-    s = settings or BuildReadySettings()
-    baseline = result.baseline
-    tol = tolerances or tolerances_of(baseline)
-    travel = None if travel_mm is None else np.asarray(travel_mm, dtype=np.float64)
-    constraints = result.constraints
-    expressions = tuple(result.objectives)
-    w = tuple(float(v) for v in (weights if weights is not None else result.weights))
-    exact = ExactModel(baseline, travel)
+
+def _responses_of(exact: ExactModel, points: FloatArray) -> dict[str, FloatArray]:
+    """Exact responses of one drawing (11, 3) mm: name -> (1,)."""
+    return exact(np.asarray(points, dtype=np.float64)[None]).responses
+
+
+def _search(result: OptimizationResult, exact: ExactModel, search: BuiltCorners,
+            constraints: ConstraintSet, expressions: tuple[str, ...],
+            w: tuple[float, ...], s: BuildReadySettings, sigma0: dict[str, float], k0: float,
+            aim: float) -> _Search:
+    """The shift search in the search's variables, then (if the target is missed) in every
+    hardpoint coordinate."""
+    nominal_points = np.asarray(result.chosen_corner.points, dtype=np.float64)
 
     def exact_responses(points: FloatArray) -> dict[str, FloatArray]:
-        return exact(np.asarray(points, dtype=np.float64)[None]).responses
-
-    search = BuiltCorners.sample(baseline, tol, s.samples, s.seed, travel, s.alignment)
-    check = BuiltCorners.sample(baseline, tol, s.check_samples, s.seed + 1, travel,
-                                s.alignment)
-    nominal_points = np.asarray(result.chosen_corner.points, dtype=np.float64)
-    sigma0 = search.scatter(nominal_points, constraints)
-    k0 = float(_normal_ppf(1.0 - (1.0 - s.min_yield) / _near(result, constraints, sigma0)))
-    k0 = max(k0, float(_normal_ppf(s.min_yield)) if s.min_yield < 1.0 else k0)
-    aim = aim_yield(s.min_yield, s.samples, s.check_samples)
+        return _responses_of(exact, points)
 
     steps: list[BuildReadyStep] = []
     notes: list[str] = []
@@ -617,6 +598,58 @@ def build_ready(result: OptimizationResult, settings: BuildReadySettings | None 
                             "; see the tolerances to tighten"))
             continue
         break
+    return _Search(found, best_points, space, steps, notes)
+
+
+@one_blas_thread()
+def build_ready(result: OptimizationResult, settings: BuildReadySettings | None = None, *,
+                tolerances: Tolerances | None = None, travel_mm: npt.ArrayLike | None = None,
+                weights: Sequence[float] | None = None) -> BuildReadyResult:
+    """Move the on-paper optimum of ``result`` inside its constraints by the margin its
+    build scatter needs (see the module).
+
+    Parameters
+    ----------
+    result : OptimizationResult
+        The nominal search; its chosen design is the start, its baseline the reference of
+        Km and the scrub guard, its constraints and objectives those of the stage.
+    settings : BuildReadySettings, optional
+    tolerances : Tolerances, optional
+        Default: the baseline's ``[tolerances]``, or uniform +/-0.5 mm everywhere.
+    travel_mm : array_like, optional
+        The stroke of the search (default +/-120 mm in 241 points).
+    weights : sequence of float, optional
+        Weights of the objectives in their own units (default: the search's).
+
+    Returns
+    -------
+    BuildReadyResult
+    """
+    t0 = time.perf_counter()
+    s = settings or BuildReadySettings()
+    baseline = result.baseline
+    tol = tolerances or tolerances_of(baseline)
+    travel = None if travel_mm is None else np.asarray(travel_mm, dtype=np.float64)
+    constraints = result.constraints
+    expressions = tuple(result.objectives)
+    w = tuple(float(v) for v in (weights if weights is not None else result.weights))
+    exact = ExactModel(baseline, travel)
+
+    def exact_responses(points: FloatArray) -> dict[str, FloatArray]:
+        return _responses_of(exact, points)
+
+    search = BuiltCorners.sample(baseline, tol, s.samples, s.seed, travel, s.alignment)
+    check = BuiltCorners.sample(baseline, tol, s.check_samples, s.seed + 1, travel,
+                                s.alignment)
+    nominal_points = np.asarray(result.chosen_corner.points, dtype=np.float64)
+    sigma0 = search.scatter(nominal_points, constraints)
+    k0 = float(_normal_ppf(1.0 - (1.0 - s.min_yield) / _near(result, constraints, sigma0)))
+    k0 = max(k0, float(_normal_ppf(s.min_yield)) if s.min_yield < 1.0 else k0)
+    aim = aim_yield(s.min_yield, s.samples, s.check_samples)
+
+    searched = _search(result, exact, search, constraints, expressions, w, s, sigma0, k0, aim)
+    found, best_points, space = searched.found, searched.best_points, searched.space
+    steps, notes = searched.steps, searched.notes
     met = bool(found)
     k_best = min(found) if met else math.nan
     # of the designs that meet the target, the one of least weighted objective
