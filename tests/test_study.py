@@ -261,6 +261,47 @@ def test_report_renders_in_headless_chromium(finished: Path, tmp_path: Path) -> 
         assert errors == []
 
 
+@pytest.mark.slow
+@pytest.mark.browser
+def test_report_screens_a_newcomer_reads(finished: Path, tmp_path: Path) -> None:
+    """Screenshots of the summary, the curves and the Pareto table, each checked: the
+    summary's first line names the delivered design's yield, the Pareto table repeats no
+    row and marks the chosen design, a section's heading is not under the sticky
+    navigation after a jump, and a figure enlarges on a click."""
+    from selenium.webdriver.common.by import By
+
+    doc = json.loads((finished / "optimize" / "build_ready.json").read_text())
+    y = doc["designs"]["delivered"]["yield"]
+    with chromium(tmp_path / "profile") as driver:
+        driver.get((finished / "report.html").resolve().as_uri())
+        driver.save_screenshot(str(tmp_path / "summary.png"))
+        head = driver.find_element(By.CSS_SELECTOR, "section#summary p").text
+        assert head.startswith("Delivered: the build-ready design")
+        assert f"{100 * y['value']:.2f} % [{100 * y['ci_low']:.2f}, {100 * y['ci_high']:.2f}]" \
+            in head
+        for anchor in ("curves-through-the-stroke", "optimisation"):
+            driver.get((finished / "report.html").resolve().as_uri() + f"#{anchor}")
+            driver.save_screenshot(str(tmp_path / f"{anchor}.png"))
+            gap = driver.execute_script(
+                f"const h = document.querySelector('section#{anchor} h2').getBoundingClientRect();"
+                "const n = document.querySelector('nav').getBoundingClientRect();"
+                "return h.top - n.bottom;")
+            assert gap >= 0.0, (anchor, gap)  # the heading shows below the navigation
+        rows = driver.execute_script(
+            "return Array.from(document.querySelectorAll('#pareto-optimize tbody tr'))"
+            ".map(r => [r.className, Array.from(r.cells).slice(1).map(c => c.textContent)"
+            ".join('|')]);")
+        shown = [cells for _, cells in rows]
+        assert len(shown) == len(set(shown))  # no repeated row
+        assert [css for css, _ in rows].count("good") == 1  # the chosen design, marked
+        figure = driver.find_element(By.CSS_SELECTOR, "figure.png")
+        before = figure.size["width"]
+        driver.execute_script("arguments[0].scrollIntoView(); arguments[0].click();", figure)
+        assert figure.size["width"] > before  # enlarged on a click
+    for name in ("summary", "curves-through-the-stroke", "optimisation"):
+        assert (tmp_path / f"{name}.png").stat().st_size > 10_000
+
+
 @pytest.mark.browser
 def test_markup_in_a_study_renders_as_text(finished: Path, tmp_path: Path) -> None:
     """A constraint name and a corner name holding <script> show as text, run nothing."""
