@@ -227,3 +227,16 @@ def test_other_objectives_are_minimised_and_reported(tmp_path) -> None:
     table = pd.read_csv(out / "pareto.csv")
     f2 = next(c for c in table.columns if c.startswith("f2"))
     assert np.allclose(table[f2], table["Tx"] - table["Ts"] - table["Km"], atol=1e-12)
+
+
+def test_profile_relative_places_the_windows_around_the_corner(tmp_path) -> None:
+    out = tmp_path / "rel"
+    assert main(["optimize", "--preset", "lunar-rover-published-opt", "--profile",
+                 "relative+guards", "--variables", "all", "--pop", "8", "--gen", "2",
+                 "--restarts", "1", "--feasibility-starts", "1", "--no-build-ready",
+                 "--no-progress", "--out", str(out)]) == 0
+    doc = json.loads((out / "summary.json").read_text())
+    ctm = next(r for r in doc["constraints"]["baseline"] if r["name"] == "Ctm")
+    # the baseline sits in the middle of its own caster window, 1 deg from either side
+    assert ctm["margin"] == pytest.approx(1.0, abs=1e-9)
+    assert not any(r["name"] in ("Ts", "Tx") for r in doc["constraints"]["baseline"])

@@ -218,3 +218,44 @@ def test_the_command_line_shows_a_deprecation_as_one_line(tmp_path: Path, capsys
     assert err[0] == (f"hardpoint: warning: {path}: tyre.mode is deprecated, write "
                       "tyre.camber_mode")
     assert "optimization.population = 'lots'" in err[1] and len(err) == 2
+
+
+def test_another_corner_keeping_the_lunar_windows_is_told_and_the_relative_profile_fits(
+        tmp_path) -> None:
+    """The source's absolute windows were set for the lunar rover: a study of another corner
+    that keeps them is told so; profile relative+guards places the camber, half-track and
+    caster windows around the corner's own values instead (and keeps the signs, Km and
+    the guards)."""
+    import numpy as np
+
+    from hardpoint.io.corner_file import dump, load_preset
+    from hardpoint.io.study_file import foreign_windows, foreign_windows_note
+    from hardpoint.io.study_file import load as load_study
+    from hardpoint.kinematics.responses import evaluate_points
+    from hardpoint.pipeline.study import study_constraints
+
+    other = load_preset("lunar-rover-published-opt")
+    dump(other, tmp_path / "c.toml")
+    (tmp_path / "a.toml").write_text('[corner]\nfile = "c.toml"\n')
+    (tmp_path / "r.toml").write_text('[corner]\nfile = "c.toml"\n[constraints]\n'
+                                     'profile = "relative+guards"\nCx = [-0.2, 0.9]\n')
+    (tmp_path / "p.toml").write_text('[corner]\npreset = "lunar-rover"\n')
+    kept = foreign_windows(load_study(tmp_path / "a.toml"))
+    assert kept == ("Cs", "Cx", "Ts", "Tx", "Sm", "Ctm")
+    assert "relative+guards" in foreign_windows_note(kept)
+    assert foreign_windows(load_study(tmp_path / "p.toml")) == ()
+    settings = load_study(tmp_path / "r.toml")
+    assert foreign_windows(settings) == ()
+    cs = study_constraints(settings)
+    r, _ = evaluate_points(other, other.points[None], settings.travel_mm(),
+                           names=("Cs", "Sm", "Ctm"))
+    base = {k: float(v[0]) for k, v in r.items()}
+    assert (cs["Cs"].lower, cs["Cs"].upper) == pytest.approx((base["Cs"] - 0.5,
+                                                              base["Cs"] + 0.5), abs=1e-12)
+    assert cs["Sm"].upper == pytest.approx(base["Sm"], abs=1e-12) and cs["Sm"].lower is None
+    assert (cs["Ctm"].lower, cs["Ctm"].upper) == pytest.approx((base["Ctm"] - 1.0,
+                                                                base["Ctm"] + 1.0), abs=1e-12)
+    assert (cs["Cx"].lower, cs["Cx"].upper) == (-0.2, 0.9)  # a given window is absolute
+    assert "Ts" not in cs.names and "Tx" not in cs.names
+    assert {"Cx-Cs", "Tx-Ts", "Km", "recession_range_mm"} <= set(cs.names)
+    assert np.isfinite(base["Cs"])

@@ -88,14 +88,39 @@ GUARD_CONSTRAINTS: dict[str, tuple[str, float | None, float | None]] = {
 }
 """Stroke-wide engineering guards, in the same form."""
 
+SIGN_CONSTRAINTS: dict[str, tuple[str, float | None, float | None]] = {
+    "Cx-Cs": ("Cx - Cs", 0.0, None),   # camber change positive, deg
+    "Tx-Ts": ("Tx - Ts", 0.0, None),   # toe change positive, deg
+    "Km": ("Km", -1.0, 1.0),           # KPI change from the baseline at design, deg
+}
+"""The source study's constraints that hold for any corner (Km is already relative)."""
+
+RELATIVE_CONSTRAINTS: dict[str, tuple[str, float | None, float | None]] = {
+    "Cs": ("Cs", -0.5, 0.5),     # camber at max jounce within +/-0.5 deg of the baseline's
+    "Cx": ("Cx", -0.5, 0.5),     # camber at max rebound, likewise
+    "Sm": ("Sm", None, 0.0),     # no more half-track change at max jounce than the baseline
+    "Ctm": ("Ctm", -1.0, 1.0),   # caster at design within +/-1 deg of the baseline's
+}
+"""Windows around the baseline's own values: (expression, lower, upper) as changes from the
+baseline's value (the source's windows are 1 deg wide for camber and 2 deg for caster);
+the toe windows are left to the toe-change objective."""
+
 CONSTRAINT_PROFILES: dict[str, tuple[str, ...]] = {
     "paper": ("paper",),
     "paper+guards": ("paper", "guards"),
+    "relative+guards": ("signs", "relative", "guards"),
 }
 """Named constraint sets, as the groups they hold (``paper``, ``guards``)."""
 
 CONSTRAINT_PROFILE = "paper+guards"
-"""The default profile: the paper's constraints and the stroke-wide guards."""
+"""The default profile: the paper's constraints and the stroke-wide guards.
+``"relative+guards"``: for a corner other than the lunar rover, windows around the
+baseline's own values (:data:`RELATIVE_CONSTRAINTS`) instead of the source's absolute
+ones."""
+
+PAPER_WINDOWS: tuple[str, ...] = ("Cs", "Cx", "Ts", "Tx", "Sm", "Ctm")
+"""The source study's absolute windows, set for the lunar rover: a study of another corner
+that keeps them is told so."""
 
 CONSTRAINTS: dict[str, tuple[str, float | None, float | None]] = {
     **PAPER_CONSTRAINTS, **GUARD_CONSTRAINTS}

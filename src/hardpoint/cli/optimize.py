@@ -87,9 +87,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                    help="surfaces.json of 'hardpoint fit' (surrogate mode; default: fit the "
                         "surfaces here on the variables)")
     p.add_argument("--profile", choices=tuple(CONSTRAINT_PROFILES), default=CONSTRAINT_PROFILE,
-                   help="constraint set: paper (the source study's) or paper+guards (also "
-                        "caster and KPI range, trail and scrub radius over the whole stroke; "
-                        f"default {CONSTRAINT_PROFILE})")
+                   help="constraint set: paper (the source study's, set for the lunar rover), "
+                        "paper+guards (also caster and KPI range, trail, scrub radius and "
+                        "wheel recession over the whole stroke; default) or relative+guards "
+                        "(for another corner: camber, half-track and caster windows around "
+                        "this corner's own values, with the same guards)")
     p.add_argument("--constraint", action="append", default=[], metavar="NAME=LO:HI",
                    help="change a constraint's bounds, e.g. Cs=-4.5:-3 or Tx-Ts=0: (either "
                         "side may be empty; NAME=: removes it; a new response expression adds "
@@ -213,7 +215,14 @@ def run(args: argparse.Namespace) -> int:
     from hardpoint.pipeline import OptimizeOptions, run_optimize
 
     corner = corner_from_args(args)
-    constraints = configured(profile(args.profile),
+    baseline = None
+    if "relative" in CONSTRAINT_PROFILES.get(args.profile, ()):
+        from hardpoint.kinematics.responses import evaluate_points
+
+        r, _ = evaluate_points(corner, corner.points[None], travel_from_args(args).samples_mm(),
+                               names=("Cs", "Cx", "Ts", "Tx", "Sm", "Ctm"))
+        baseline = {k: float(v[0]) for k, v in r.items()}
+    constraints = configured(profile(args.profile, baseline=baseline),
                              bounds=[parse_bounds(item) for item in args.constraint],
                              remove=args.no_constraint)
     objectives = _objectives(args.objectives)

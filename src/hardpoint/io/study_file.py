@@ -13,6 +13,7 @@ import math
 import os
 import tomllib
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -208,6 +209,9 @@ class ConstraintSetting:
     expression: str
     lower: float | None
     upper: float | None
+    relative: bool = False
+    """The bounds are changes from the baseline's own value (profile ``relative+guards``),
+    resolved when the study runs."""
 
 
 @dataclass(frozen=True)
@@ -486,7 +490,8 @@ def _check_keys(r: _Reader) -> None:
                                                         f"(expected: {', '.join(allowed)})")
 
 
-_CONSTRAINT_GROUPS = {"paper": d.PAPER_CONSTRAINTS, "guards": d.GUARD_CONSTRAINTS}
+_CONSTRAINT_GROUPS = {"paper": d.PAPER_CONSTRAINTS, "guards": d.GUARD_CONSTRAINTS,
+                      "signs": d.SIGN_CONSTRAINTS, "relative": d.RELATIVE_CONSTRAINTS}
 
 
 def _profile(r: _Reader) -> str:
@@ -495,7 +500,7 @@ def _profile(r: _Reader) -> str:
 
 
 def _default_constraints(profile: str = d.CONSTRAINT_PROFILE) -> dict[str, ConstraintSetting]:
-    return {name: ConstraintSetting(name, expression, lower, upper)
+    return {name: ConstraintSetting(name, expression, lower, upper, group == "relative")
             for group in d.CONSTRAINT_PROFILES[profile]
             for name, (expression, lower, upper) in _CONSTRAINT_GROUPS[group].items()}
 
@@ -805,3 +810,22 @@ def defaults(preset: str = "lunar-rover") -> StudySettings:
     data = tomllib.loads(DEFAULT_TEXT)
     data["corner"] = {"preset": preset}
     return parse(data, f"defaults (preset {preset})")
+
+
+def foreign_windows(settings: StudySettings) -> tuple[str, ...]:
+    """The source study's absolute windows (set for the lunar rover) that a study of another
+    corner keeps at their defaults; empty for the lunar-rover preset."""
+    if settings.corner_file is None and settings.corner_preset == "lunar-rover":
+        return ()
+    return tuple(c.name for c in settings.constraints
+                 if c.name in d.PAPER_WINDOWS and not c.relative
+                 and (c.expression, c.lower, c.upper) == d.PAPER_CONSTRAINTS.get(c.name))
+
+
+def foreign_windows_note(names: Sequence[str]) -> str:
+    """The one line that says so, and what to do."""
+    table = ", ".join(f"{n} [{d.PAPER_CONSTRAINTS[n][1]}, {d.PAPER_CONSTRAINTS[n][2]}]"
+                      for n in names)
+    return (f"note: the constraint windows {table} are the source study's, set for the lunar "
+            "rover; for this corner set them in [constraints], or use profile = "
+            "\"relative+guards\" (windows around this corner's own values)")

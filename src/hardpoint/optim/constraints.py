@@ -363,7 +363,16 @@ mechanical trail >= -3 mm everywhere, scrub radius within 8 mm of the baseline's
 travel point. The paper checks caster and KPI at the design position only, and an
 optimiser exploits that (caster swinging 9 deg to 2 deg, trail going negative)."""
 
-_GROUPS = {"paper": PAPER_CONSTRAINTS, "guards": GUARD_CONSTRAINTS}
+SIGN_CONSTRAINTS = _set(defaults.SIGN_CONSTRAINTS)
+"""The source study's constraints that hold for any corner: Cx - Cs > 0, Tx - Ts > 0,
+-1 < Km < 1 deg (Km is a change from the baseline)."""
+
+RELATIVE_WINDOWS = _set(defaults.RELATIVE_CONSTRAINTS)
+"""Windows around the baseline's own values, as changes from them (resolved against a
+baseline by :func:`relative`)."""
+
+_GROUPS = {"paper": PAPER_CONSTRAINTS, "guards": GUARD_CONSTRAINTS,
+           "signs": SIGN_CONSTRAINTS, "relative": RELATIVE_WINDOWS}
 
 PROFILES: dict[str, ConstraintSet] = {
     name: ConstraintSet(tuple(c for group in groups for c in _GROUPS[group]))
@@ -377,20 +386,55 @@ DEFAULT_CONSTRAINTS = PROFILES[DEFAULT_PROFILE]
 """The default constraints: the paper's and the stroke-wide guards."""
 
 
-def profile(name: str, source: str = "command line", key: str = "--profile") -> ConstraintSet:
+def profile(name: str, source: str = "command line", key: str = "--profile",
+            baseline: Mapping[str, float] | None = None) -> ConstraintSet:
     """The constraint set of a named profile (see :data:`PROFILES`).
+
+    ``baseline``: the baseline's responses, which a relative profile
+    (``"relative+guards"``) places its windows around (:func:`relative`).
 
     Raises
     ------
     InputError
-        For an unknown profile name.
+        For an unknown profile name, or a relative profile without the baseline.
     """
     try:
-        return PROFILES[name]
+        base = PROFILES[name]
     except KeyError:
         raise InputError(source, key, name,
                          f"unknown constraint profile (expected: {', '.join(PROFILES)})"
                          ) from None
+    if "relative" not in defaults.CONSTRAINT_PROFILES[name]:
+        return base
+    if baseline is None:
+        raise InputError(source, key, name, "a relative profile needs the baseline's responses")
+    return relative(base, baseline)
+
+
+def relative(constraints: ConstraintSet, baseline: Mapping[str, float]) -> ConstraintSet:
+    """``constraints`` with each window of :data:`RELATIVE_WINDOWS` placed around the
+    baseline's own value of its expression (its bounds read as changes from that value).
+
+    >>> cs = relative(PROFILES["relative+guards"], {"Cs": -3.78, "Cx": 0.2, "Sm": 15.9,
+    ...                                              "Ctm": 5.375})
+    >>> (cs["Cs"].lower, cs["Cs"].upper, cs["Sm"].upper, cs["Ctm"].lower)
+    (-4.28, -3.28, 15.9, 4.375)
+    """
+    out = constraints
+    for c in RELATIVE_WINDOWS:
+        if c.name not in out.names:
+            continue
+        missing = [r for r in c.terms if r not in baseline]
+        if missing:
+            raise InputError("constraints", c.name, missing,
+                             "the baseline's responses lack these")
+        value = float(c.value({k: np.array([v]) for k, v in baseline.items()})[0])
+        lo = None if c.lower is None else round(value + c.lower, 12)
+        hi = None if c.upper is None else round(value + c.upper, 12)
+        if lo is not None and hi is not None and lo >= hi:
+            hi = lo + 1e-9
+        out = out.with_bounds(c.name, lo, hi)
+    return out
 
 
 def used_responses(objectives: Iterable[str], constraints: ConstraintSet) -> tuple[str, ...]:

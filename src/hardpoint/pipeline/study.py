@@ -35,8 +35,15 @@ from typing import Any
 from hardpoint.analyses.maps import SteerGuards
 from hardpoint.errors import HardpointError
 from hardpoint.executor import Executor
+from hardpoint.expressions import parse_expression
 from hardpoint.io.corner_file import load as load_corner
-from hardpoint.io.study_file import ROBUST_STAGE, StudySettings
+from hardpoint.io.study_file import (
+    ROBUST_STAGE,
+    ConstraintSetting,
+    StudySettings,
+    foreign_windows,
+    foreign_windows_note,
+)
 from hardpoint.optim.build_ready import BuildReadySettings
 from hardpoint.optim.constraints import (
     DEFAULT_CONSTRAINTS,
@@ -120,9 +127,26 @@ BUILD_READY_ROW = "  of which build-ready"
 
 
 def study_constraints(settings: StudySettings) -> ConstraintSet:
-    """The study's constraints over the optimiser's defaults (removed, re-bounded, added)."""
+    """The study's constraints over the optimiser's defaults (removed, re-bounded, added);
+    the windows of a relative profile placed around the baseline's own values."""
     wanted = {c.name for c in settings.constraints}
-    bounds = [(c.expression.replace(" ", ""), c.lower, c.upper) for c in settings.constraints]
+    baseline: dict[str, float] = {}
+    if any(c.relative for c in settings.constraints):
+        from hardpoint.kinematics.responses import evaluate_points
+
+        corner = settings.corner()
+        r, _ = evaluate_points(corner, corner.points[None], settings.travel_mm(),
+                               names=("Cs", "Cx", "Ts", "Tx", "Sm", "Ctm"))
+        baseline = {k: float(v[0]) for k, v in r.items()}
+
+    def bound(c: ConstraintSetting, value: float | None) -> float | None:
+        if value is None or not c.relative:
+            return value
+        terms = parse_expression(c.expression, source=settings.source)
+        return round(sum(k * baseline[n] for n, k in terms.items()) + value, 12)
+
+    bounds = [(c.expression.replace(" ", ""), bound(c, c.lower), bound(c, c.upper))
+              for c in settings.constraints]
     return configured(DEFAULT_CONSTRAINTS, bounds=bounds, source=settings.source,
                       remove=[n for n in DEFAULT_CONSTRAINTS.names if n not in wanted])
 
@@ -283,6 +307,9 @@ def run_study(settings: StudySettings, out: str | Path, *, resume: bool = False,
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     stages = study_stages(settings, folder, resume=resume, trust_checkpoint=trust_checkpoint)
+    kept = foreign_windows(settings)
+    if kept:
+        log(foreign_windows_note(kept))
     if figure_workers == 0:
         return _run_stages(settings, folder, stages, log, on_stage, on_done, executor,
                            on_generation)

@@ -180,6 +180,15 @@ def side_effects(before: Sweep, after: Sweep) -> list[str]:
     return out
 
 
+def foreign_window_blocks(results: StudyResults) -> list[Any]:
+    """A warning when a study of another corner keeps the lunar rover's windows."""
+    from hardpoint.io.study_file import foreign_windows, foreign_windows_note
+
+    kept = foreign_windows(results.settings)
+    return [report.Text(foreign_windows_note(kept).removeprefix("note: ").capitalize(),
+                        "warn")] if kept else []
+
+
 def side_effect_blocks(results: StudyResults) -> list[Any]:
     """The side effects of the delivered design that no objective sees, in one warning."""
     effects = side_effects(results.baseline.sweep, results.chosen_design.sweep)
@@ -280,6 +289,7 @@ def summary(results: StudyResults, verdict: tuple[str, str]) -> report.Section:
     blocks: list[Any] = [report.Text(_headline(results), "good" if opt.feasible and (
                              br is None or br.met) else "bad"),
                          report.Text(f"How it was chosen: {opt.decision}"),
+                         *foreign_window_blocks(results),
                          *side_effect_blocks(results),
                          report.Facts(items),
                          report.Text("Design shown: "
