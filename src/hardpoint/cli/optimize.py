@@ -39,6 +39,8 @@ from hardpoint.defaults import (
     GENERATIONS,
     OBJECTIVES,
     OPTIMIZATION_MODES,
+    PAPER_CONSTRAINTS,
+    PAPER_WINDOWS,
     POPULATION,
     RESTARTS,
     SEED,
@@ -225,6 +227,15 @@ def run(args: argparse.Namespace) -> int:
     constraints = configured(profile(args.profile, baseline=baseline),
                              bounds=[parse_bounds(item) for item in args.constraint],
                              remove=args.no_constraint)
+    if baseline is None and not (args.preset or "").lower().startswith("lunar-rover"):
+        from hardpoint.io.study_file import foreign_windows_note
+
+        kept = [c.name for c in constraints if c.name in PAPER_WINDOWS
+                and (c.expression, c.lower, c.upper) == PAPER_CONSTRAINTS.get(c.name)]
+        if kept:
+            print(foreign_windows_note(kept).replace(
+                'profile = "relative+guards"', "--profile relative+guards").replace(
+                "in [constraints]", "with --constraint"))
     objectives = _objectives(args.objectives)
     tolerance = Tolerance(deg=args.tolerance_deg, mm=args.tolerance_mm)
     options = OptimizeOptions(

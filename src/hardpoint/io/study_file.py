@@ -815,8 +815,8 @@ def defaults(preset: str = "lunar-rover") -> StudySettings:
 def foreign_windows(settings: StudySettings) -> tuple[str, ...]:
     """The source study's absolute windows (set for the lunar rover) that a study of another
     corner keeps at their defaults; empty for the lunar-rover preset."""
-    if settings.corner_file is None and settings.corner_preset == "lunar-rover":
-        return ()
+    if settings.corner_file is None and str(settings.corner_preset).startswith("lunar-rover"):
+        return ()  # the lunar rover and its published variant
     return tuple(c.name for c in settings.constraints
                  if c.name in d.PAPER_WINDOWS and not c.relative
                  and (c.expression, c.lower, c.upper) == d.PAPER_CONSTRAINTS.get(c.name))
