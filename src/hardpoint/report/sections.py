@@ -90,7 +90,12 @@ def next_step(opt: Optimisation) -> str:
     if opt.feasibility is not None and opt.feasibility.next_step:
         return opt.feasibility.next_step
     if opt.feasible:
-        return "none needed"
+        on_bound = [v.name for v in opt.variables_on_bound]
+        near = [c.name for c in opt.constraints if c.margin < ACTIVE_MARGIN]
+        return ("judge it as built before release: hardpoint tolerance "
+                f"{opt.stage}/chosen.toml (the study ran no build-ready stage)"
+                + (f"; {len(near)} constraints sit on their limits" if near else "")
+                + (f"; {len(on_bound)} coordinates on their bounds" if on_bound else ""))
     violated = [c.name for c in opt.constraints if c.margin < 0.0]
     hints = []
     if opt.mode == "surrogate":
