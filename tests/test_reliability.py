@@ -1868,3 +1868,59 @@ def test_audit10e_a_formula_without_a_cached_value_names_the_cell(
     book.save(path)
     line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
     assert "cell B3" in line and "'=B2+320'" in line and "formula without a computed" in line
+
+
+# ------------------------------------------------------- nothing left running after kill -9
+# kill -9 of `study` left the fork server, the resource tracker and 2 figure workers
+# reparented to PID 1 for more than 130 s, holding the dead command's stdout.
+
+def _descendants(pid: int) -> set[int]:
+    """Every process below ``pid`` (from /proc)."""
+    children: dict[int, list[int]] = {}
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        children.setdefault(int(fields[1]), []).append(int(stat.parent.name))
+    out: set[int] = set()
+    todo = [pid]
+    while todo:
+        for c in children.get(todo.pop(), []):
+            if c not in out:
+                out.add(c)
+                todo.append(c)
+    return out
+
+
+def _running(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_kill_9_of_a_study_leaves_no_process_running(tmp_path: Path) -> None:
+    proc = _spawn(["study", "--preset", "lunar-rover", "--out", "o"], tmp_path)
+    try:
+        deadline = time.time() + 120
+        below: set[int] = set()
+        while time.time() < deadline:  # the fork server, its workers, the resource tracker
+            below = _descendants(proc.pid)
+            if len(below) >= 4:
+                break
+            time.sleep(0.2)
+        assert len(below) >= 4, below
+        time.sleep(3.0)  # the workers are up and drawing
+        below = _descendants(proc.pid)
+    finally:
+        proc.kill()
+        proc.wait(timeout=60)
+    deadline = time.time() + 10  # a worker checks its caller every 0.5 s
+    while time.time() < deadline and any(_running(p) for p in below):
+        time.sleep(0.2)
+    assert not [p for p in below if _running(p)]
+    proc.communicate(timeout=10)  # and nothing holds the dead command's output open

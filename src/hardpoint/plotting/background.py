@@ -83,9 +83,34 @@ def _save_here(job: Drawing, path: str | os.PathLike[str], dpi: int) -> None:
     save_now(_figure(job), path, dpi)
 
 
-def _init_worker(nice: int) -> None:
+WATCH_INTERVAL_S = 0.5
+"""How often a figure worker checks that the process it draws for still runs, s."""
+
+
+def _watch(caller: int) -> None:
+    """End this worker when ``caller`` is gone (killed with SIGKILL, it could not say so):
+    the fork server and the resource tracker then end too, as the last process holding
+    their pipes is gone, and nothing keeps the dead command's output open."""
+    while True:
+        time.sleep(WATCH_INTERVAL_S)
+        try:
+            os.kill(caller, 0)
+        except ProcessLookupError:
+            os._exit(0)
+        except PermissionError:  # alive, but not ours to signal
+            pass
+        except OSError:
+            os._exit(0)
+
+
+def _init_worker(nice: int, caller: int | None = None) -> None:
     # Ctrl-C is for the caller, which decides; its figures so far are still written
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if caller is not None:
+        import threading
+
+        threading.Thread(target=_watch, args=(caller,), daemon=True,
+                         name="hardpoint-watch-caller").start()
     use_one_blas_thread()  # idle BLAS threads would spin on the cores the caller needs
     if nice and hasattr(os, "nice"):
         try:
@@ -203,7 +228,7 @@ class FigurePool:
     def __enter__(self) -> FigurePool:
         self._executor = ProcessPoolExecutor(
             self.workers, mp_context=_context(), initializer=_init_worker,
-            initargs=(self.nice,))
+            initargs=(self.nice, os.getpid()))
         # starting a worker (and a fork server's imports) takes a second or so: a thread
         # hands the jobs over, so that the caller never waits for it
         self._sender = ThreadPoolExecutor(1, thread_name_prefix="hardpoint-figures")
