@@ -1868,3 +1868,40 @@ def test_audit10e_a_formula_without_a_cached_value_names_the_cell(
     book.save(path)
     line = refused(capsys, "sweep", path, "--out", tmp_path / "o", *FAST)
     assert "cell B3" in line and "'=B2+320'" in line and "formula without a computed" in line
+
+
+# ---------------------------------------------------------------- fuzz run (tests/test_fuzz.py)
+
+@pytest.mark.parametrize("kind", ["corner", "study"])
+def test_fuzz1_an_integer_of_thousands_of_digits_is_one_line(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], kind: str) -> None:
+    """Python reads no integer of more than 4300 digits: tomllib's ValueError was a
+    traceback (exit 1) for a corner file and a study file."""
+    path = tmp_path / f"{kind}.toml"
+    if kind == "corner":
+        path.write_text(corner_text(replace={"1697.45": "1" * 5000}))
+        argv: list[object] = ["sweep", path, "--out", tmp_path / "o"]
+    else:
+        path.write_text("[travel]\npoints = " + "2" * 5000 + "\n")
+        argv = ["study", path, "--out", tmp_path / "o"]
+    line = refused(capsys, *argv)
+    assert f"{path}: <file>" in line and "thousands of digits" in line and len(line) < 400
+
+
+@pytest.mark.parametrize("fmt, old, new", [
+    ("adams", "1697.45", "-" + "1" * 5000),
+    ("csv", "1697.45", "[" * 50_000 + "1" + "]" * 50_000),
+])
+def test_fuzz2_a_refusal_quotes_a_huge_value_shortened(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], fmt: str, old: str,
+        new: str) -> None:
+    """A number of thousands of digits or a line of junk in an ADAMS or CSV file was quoted in
+    full: a refusal line of 100 000 characters."""
+    seed = tmp_path / ("seed.sub" if fmt == "adams" else "seed.csv")
+    assert main(["export", "--preset", "lunar-rover", "--to", str(seed)]) == 0
+    capsys.readouterr()
+    text = seed.read_text()
+    assert old in text
+    seed.write_text(text.replace(old, new, 1))
+    line = refused(capsys, "sweep", seed, "--out", tmp_path / "o")
+    assert str(seed) in line and "characters)" in line and len(line) < 500

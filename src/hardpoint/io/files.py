@@ -115,6 +115,9 @@ def loads_toml(text: str, source: str) -> dict[str, Any]:
         raise InputError(source, "<file>", source, f"not valid TOML: {exc}") from None
     except RecursionError:
         raise InputError(source, "<file>", source, TOO_DEEP) from None
+    except ValueError:  # Python reads no integer of more than 4300 digits
+        raise InputError(source, "<file>", source, "not valid TOML for hardpoint: an "
+                         "integer of thousands of digits") from None
 
 
 def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
