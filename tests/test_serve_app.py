@@ -389,3 +389,47 @@ def test_the_server_still_works_after_the_fuzz(http, deps):
     out = edit(http, deps, st.initial(ROVER), "lca_outer.x", "1760")
     assert math.isclose(st.from_json(out["state"]["data"]).corner.coordinate("lca_outer.x"),
                         1760.0)
+
+
+def _broken_workbooks() -> dict[str, bytes]:
+    """Workbooks the audit sent: a truncated sheet XML, NaN in a numeric cell, no sheet."""
+    import io
+    import zipfile
+
+    from hardpoint.io import corner_to_bytes
+
+    good = corner_to_bytes(ROVER, "xlsx")
+
+    def rewrite(change) -> bytes:
+        src = zipfile.ZipFile(io.BytesIO(good))
+        out = io.BytesIO()
+        with zipfile.ZipFile(out, "w") as dst:
+            for item in src.infolist():
+                data = change(item.filename, src.read(item.filename))
+                if data is not None:
+                    dst.writestr(item, data)
+        return out.getvalue()
+
+    sheet = "xl/worksheets/sheet1.xml"
+    return {
+        "truncated": rewrite(lambda n, d: d[: len(d) // 2] if n == sheet else d),
+        "nan": rewrite(lambda n, d: d.replace(b"<v>1697.45</v>", b"<v>NaN</v>")
+                       if n == sheet else d),
+        "no sheet": rewrite(lambda n, d: None if n == sheet else d),
+    }
+
+
+@pytest.mark.parametrize("case", ["truncated", "nan", "no sheet"])
+def test_a_broken_workbook_upload_shows_its_one_line_reason(http, deps, case):
+    """Such an upload got HTTP 400 'malformed callback request' and nothing on the page;
+    now the page keeps the design and shows the reader's one line."""
+    data = _broken_workbooks()[case]
+    contents = "data:;base64," + base64.b64encode(data).decode()
+    start = st.initial(ROVER)
+    out = edit(http, deps, start, None, None, trigger="upload.contents",
+               upload=(contents, "corner.xlsx"))
+    message = str(out["upload-message"]["children"])
+    assert "corner.xlsx" in message and "Traceback" not in message, message
+    assert len(message.splitlines()) == 1
+    if "state" in out:  # else left as it was (no update)
+        assert st.from_json(out["state"]["data"]).points.tolist() == start.points.tolist()
