@@ -522,7 +522,7 @@ def _x_of(space: DesignSpace, points: FloatArray) -> FloatArray:
     return np.array([points[variable_index(v)] for v in space.variables])
 
 
-@dataclass
+@dataclass(eq=False)
 class _Search:
     """What the shift search over one or two design spaces found."""
 
