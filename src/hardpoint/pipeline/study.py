@@ -122,7 +122,7 @@ class StudyRun:
     figure_cpu_s: float = 0.0
 
 
-BUILD_READY_ROW = "  of which build-ready"
+BUILD_READY_ROW = "build-ready (in the above)"
 """The stage-time row of the build-ready stage, part of the optimisation stage above it."""
 
 
