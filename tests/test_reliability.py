@@ -1960,3 +1960,24 @@ def test_fuzz2_a_refusal_quotes_a_huge_value_shortened(
     seed.write_text(text.replace(old, new, 1))
     line = refused(capsys, "sweep", seed, "--out", tmp_path / "o")
     assert str(seed) in line and "characters)" in line and len(line) < 500
+
+
+# ----------------------------------------------------------- a full disk names the file
+# "hardpoint sweep: error: No space left on device" named no file: a write() that fails
+# on a full disk carries no file name, and the temporary's name would mislead.
+
+def test_a_full_disk_names_the_file_being_written(tmp_path: Path, monkeypatch,
+                                                   capsys) -> None:
+    import errno
+
+    import pandas as pd
+
+    def full(self, *args, **kwargs):  # type: ignore[no-untyped-def]
+        raise OSError(errno.ENOSPC, "No space left on device")  # as write() raises it
+
+    monkeypatch.setattr(pd.DataFrame, "to_csv", full)
+    code = main(["sweep", "--preset", "lunar-rover", "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1, err
+    assert err[0].endswith(f"{tmp_path / 'o' / 'sweep.csv'}: No space left on device"), err
+    assert not [p for p in tmp_path.rglob("*") if ".hp-tmp-" in p.name]  # none left behind

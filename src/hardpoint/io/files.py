@@ -36,8 +36,11 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     target.parent.mkdir(parents=True, exist_ok=True)
     # the mark and the process id let a later run remove what a killed one left behind
     # (hardpoint.io.checks.remove_stale_temporaries)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.stem}.hp-tmp-{os.getpid()}-",
-                               suffix=target.suffix, dir=target.parent)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.stem}.hp-tmp-{os.getpid()}-",
+                                   suffix=target.suffix, dir=target.parent)
+    except OSError as exc:
+        raise _naming(exc, target, None) from exc
     os.close(fd)
     tmp_path = Path(tmp)
     try:
@@ -45,9 +48,19 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
         # mkstemp makes the file private (0600); give it the mode a plain open() would
         os.chmod(tmp_path, 0o666 & ~_umask())
         os.replace(tmp_path, target)
+    except OSError as exc:
+        raise _naming(exc, target, tmp_path) from exc
     finally:
         if tmp_path.exists():
             tmp_path.unlink()
+
+
+def _naming(exc: OSError, target: Path, tmp: Path | None) -> OSError:
+    """``exc`` naming the file being written, not its temporary (a full disk fails in a
+    ``write`` that names no file)."""
+    if exc.filename is not None and (tmp is None or Path(exc.filename) != tmp):
+        return exc
+    return type(exc)(exc.errno, exc.strerror or str(exc), str(target))
 
 
 def write_text(path: str | os.PathLike[str], text: str) -> Path:
