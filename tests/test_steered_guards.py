@@ -29,6 +29,8 @@ def test_a_full_lock_guard_is_evaluated_and_reported(tmp_path) -> None:
     assert row["value"] == pytest.approx(float(expected["scrub_lock_max_mm"][0]), abs=1e-9)
     assert row["unit"] == "mm"
     assert any(c.name == "scrub_lock_max_mm" for c in run.summary.constraints_chosen)
+    # the build-ready stage judges built corners at the design's steering only: skipped
+    assert run.build_ready is None and not (tmp_path / "build_ready.json").exists()
 
 
 def test_a_full_lock_guard_without_the_steered_table_is_refused() -> None:

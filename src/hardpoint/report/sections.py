@@ -213,8 +213,8 @@ def _headline(results: StudyResults) -> str:
                                  f"({pct_text(w.change_pct)})")
     where = f"{opt.stage}/chosen.toml"
     if br is None:
-        head = (f"Delivered: the on-paper compromise ({where}), its yield as built not "
-                "assessed (build_ready = false)." if opt.feasible else
+        head = (f"Delivered: the on-paper compromise ({where}); its yield as built was not "
+                "assessed (no build-ready stage)." if opt.feasible else
                 f"No feasible design: the least-violating one ({where}).")
     else:
         d = br.designs["delivered"]
