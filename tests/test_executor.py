@@ -12,7 +12,7 @@ from pathlib import Path
 import cloudpickle
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from hardpoint.doe.tolerance import run_tolerance
@@ -44,6 +44,7 @@ def threads_cluster():
 
 @given(n=st.integers(1, 5000), cost=st.floats(1e-6, 1.0), workers=st.integers(1, 16),
        first=st.integers(0, 100))
+@example(n=2633, cost=0.03125, workers=14, first=0)  # 55 chunks of 48 where 56 were due
 def test_chunk_plan_covers_every_design_once(n: int, cost: float, workers: int,
                                             first: int) -> None:
     plan = plan_chunks(n, cost, workers, first=first)

@@ -316,7 +316,9 @@ def plan_chunks(n: int, seconds_per_design: float, n_workers: int, *,
         return ChunkPlan((), seconds_per_design)
     by_time = (target_s / seconds_per_design
                if seconds_per_design > 0 and math.isfinite(seconds_per_design) else remaining)
-    by_balance = math.ceil(remaining / (CHUNKS_PER_WORKER * n_workers)) if n_workers > 1 \
+    # the floor, so that the chunks number at least CHUNKS_PER_WORKER per worker (the
+    # ceiling gave 55 chunks of 48 for 2633 designs on 14 workers, where 56 were due)
+    by_balance = max(1, remaining // (CHUNKS_PER_WORKER * n_workers)) if n_workers > 1 \
         else remaining
     size = max(min_chunk, min(int(by_time), by_balance))
     starts = range(first, n, size)
