@@ -59,6 +59,8 @@ def test_pareto_csv_has_variables_objectives_constraints_feasible(run_all) -> No
     g_columns = [c for c in table.columns if c.startswith("g[")]
     assert len(g_columns) == DEFAULT_CONSTRAINTS.n_g + 1  # + assembly
     assert table["chosen"].sum() == 1
+    pareto = json.loads((out / "summary.json").read_text())["pareto"]
+    assert pareto == {"designs": len(table), "feasible": int(table["feasible"].sum())}
     np.testing.assert_allclose(table["f1_camber_change_deg"], table["Cx"] - table["Cs"])
     np.testing.assert_allclose(table["f2_toe_change_deg"], table["Tx"] - table["Ts"])
     feasible = table[g_columns].max(axis=1) <= 0.0

@@ -10,7 +10,7 @@ from __future__ import annotations
 import hashlib
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -279,6 +279,9 @@ def run_optimize(corner: Corner, options: OptimizeOptions, out: str | Path, *,
                    wear_of_sweep(after, tyre, name=chosen.name))
     summary = OptimizationSummary.of(delivered, before, after, wear, tyre.assumptions,
                                      variables_note, surrogate_note)
+    # the Pareto set is the search's (pareto.csv), not counting the delivered design
+    summary = replace(summary, pareto_designs=len(result.X),
+                      pareto_feasible=int(result.feasible.sum()))
     with atomic_path(folder / "pareto.csv") as tmp:
         result.to_frame().to_csv(tmp, index=False)  # shortest exact repr of each float
     dump(chosen, folder / "chosen.toml")
