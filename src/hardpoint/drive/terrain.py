@@ -21,7 +21,7 @@ Craters
     in ``[-D/2, D/2]``. Each crater is a smooth bowl of depth ``H = (d/D) D``,
     ``z(rho) = -H (1 - (2 rho / D)^2)^2`` for ``rho < D/2``: level with the ground and
     tangent to it at the rim (no rim wall, no slope break), steepest
-    (``8 H / (3 sqrt 3 D)``: 1.54 d/D rad) at ``rho = D / (2 sqrt 3)``. The ratio ``d/D`` of
+    (``16 H / (3 sqrt 3 D)``: 3.08 d/D rad) at ``rho = D / (2 sqrt 3)``. The ratio ``d/D`` of
     each crater is drawn from a degraded population (a few fresh bowls, most worn; see
     :class:`CraterSpec`). Defaults: the VIPER environment specification's small-crater law.
 
