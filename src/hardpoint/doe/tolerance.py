@@ -148,6 +148,26 @@ def unit_samples(d: int, n: int, seed: int, sampler: str = TOLERANCE_SAMPLER) ->
     raise InputError("tolerance", "sampler", sampler, f"expected one of {', '.join(SAMPLERS)}")
 
 
+def sampled_offsets(tolerances: Tolerances, n: int, seed: int,
+                    sampler: str = TOLERANCE_SAMPLER, source: str = "tolerance") -> FloatArray:
+    """``n`` seeded draws of ``tolerances`` as offsets of every hardpoint, shape
+    (n, 11, 3) mm (zero where a coordinate has no tolerance).
+
+    Raises
+    ------
+    InputError
+        When every tolerance is 0 (nothing varies); ``source`` names the caller.
+    """
+    coords = tolerances.coordinates
+    if not coords:
+        raise InputError(source, "tolerances", 0, "every tolerance is 0: nothing varies")
+    flat = offsets_from_unit(tolerances, unit_samples(len(coords), n, seed, sampler))
+    out = np.zeros((n, *tolerances.scale_mm.shape))
+    for k, (r, c) in enumerate(coordinate_index(tolerances)):
+        out[:, r, c] = flat[:, k]
+    return out
+
+
 def apply_offsets(corner: Corner, tolerances: Tolerances, offsets: FloatArray) -> FloatArray:
     """Hardpoints (n, 11, 3) mm of the nominal corner moved by ``offsets`` (n, d) mm."""
     pts = np.repeat(np.asarray(corner.points)[None], offsets.shape[0], axis=0)
@@ -352,12 +372,13 @@ def regression_contributions(offsets: FloatArray, responses: Mapping[str, FloatA
                              ok: BoolArray, coordinates: tuple[str, ...]) -> dict[str, Any]:
     """First-order variance shares from a linear least-squares fit on the samples.
 
-    Returns ``{response: {"share_pct": {coordinate: %}, "r_squared": R^2}}``; the shares
-    of a response add up to ``100 R^2`` when the sampled offsets are uncorrelated.
+    Returns ``{response: {"share_pct": {coordinate: %}, "r_squared": R^2}}`` for every
+    entry of ``responses`` (any named values, e.g. constraint expressions); the shares of a
+    response add up to ``100 R^2`` when the sampled offsets are uncorrelated.
     """
     X = offsets[ok]
     out: dict[str, Any] = {}
-    for name in RESPONSES:
+    for name in responses:
         y = responses[name][ok]
         if y.size <= X.shape[1] + 1 or not np.var(y) > 0.0:
             out[name] = {"share_pct": dict.fromkeys(coordinates, 0.0), "r_squared": math.nan}
@@ -703,9 +724,32 @@ def run_tolerance(
     )
 
 
-__all__ = ["BAND_SAMPLES", "DEFAULT_SAMPLES", "DEFAULT_TOLERANCE_MM", "METHODS", "PERCENTILES",
-           "SAMPLERS", "SUB_BATCH", "PointsEvaluator", "SampleEvaluator", "Statistics",
-           "ToleranceResult", "Yield", "apply_offsets", "evaluate_built", "evaluate_samples",
-           "json_safe", "meets_constraints", "offsets_from_unit", "percentile_band",
-           "regression_contributions", "run_tolerance", "saltelli_unit", "sobol_contributions",
-           "statistics", "unit_samples", "yield_of"]
+__all__ = [
+    "BAND_SAMPLES",
+    "DEFAULT_SAMPLES",
+    "DEFAULT_TOLERANCE_MM",
+    "METHODS",
+    "PERCENTILES",
+    "SAMPLERS",
+    "SUB_BATCH",
+    "PointsEvaluator",
+    "SampleEvaluator",
+    "Statistics",
+    "ToleranceResult",
+    "Yield",
+    "apply_offsets",
+    "evaluate_built",
+    "evaluate_samples",
+    "json_safe",
+    "meets_constraints",
+    "offsets_from_unit",
+    "percentile_band",
+    "regression_contributions",
+    "run_tolerance",
+    "saltelli_unit",
+    "sampled_offsets",
+    "sobol_contributions",
+    "statistics",
+    "unit_samples",
+    "yield_of",
+]

@@ -50,7 +50,8 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from decimal import Decimal
-from typing import Literal, TypeVar
+from functools import cached_property
+from typing import TYPE_CHECKING, Literal, TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -62,9 +63,10 @@ from hardpoint.doe.design_variables import DesignSpace
 from hardpoint.doe.tolerance import (
     DEFAULT_TOLERANCE_MM,
     Yield,
+    coordinate_index,
     meets_constraints,
-    offsets_from_unit,
-    unit_samples,
+    regression_contributions,
+    sampled_offsets,
     yield_of,
 )
 from hardpoint.errors import InputError
@@ -77,6 +79,9 @@ from hardpoint.names import DESIGN_VARIABLES, RESPONSES, variable_index
 from hardpoint.optim.constraints import ConstraintSet
 from hardpoint.optim.feasibility import find_feasible, improve
 from hardpoint.optim.optimize import ExactModel, OptimizationResult, model_fg, objectives
+
+if TYPE_CHECKING:  # numba loads when a kernel is first used, not on import
+    from hardpoint.kinematics.response_kernel import FusedResponses
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -180,34 +185,26 @@ class BuiltCorners:
     offsets: FloatArray
     travel_mm: FloatArray | None = None
     alignment: Alignment = "aligned"
-    _kernel: dict[str, object] = field(default_factory=dict, repr=False)
 
     @classmethod
     def sample(cls, baseline: Corner, tolerances: Tolerances, samples: int, seed: int,
                travel_mm: FloatArray | None = None, alignment: Alignment = "aligned"
                ) -> BuiltCorners:
         """``samples`` seeded scrambled-Sobol draws of ``tolerances``."""
-        coords = tolerances.coordinates
-        if not coords:
-            raise InputError("build_ready", "tolerances", 0,
-                             "every tolerance is 0: nothing varies")
-        flat = offsets_from_unit(tolerances, unit_samples(len(coords), samples, seed))
-        out = np.zeros((samples, *baseline.points.shape))
-        for k, name in enumerate(coords):
-            r, c = variable_index(name)
-            out[:, r, c] = flat[:, k]
-        return cls(baseline, out, travel_mm, alignment)
+        return cls(baseline, sampled_offsets(tolerances, samples, seed, source="build_ready"),
+                   travel_mm, alignment)
+
+    @cached_property
+    def kernel(self) -> FusedResponses:
+        """The fused kernel prepared for the baseline and the stroke (built on first use)."""
+        from hardpoint.kinematics.response_kernel import FusedResponses
+
+        return FusedResponses(self.baseline, self.travel_mm)
 
     def responses(self, points: npt.ArrayLike) -> tuple[dict[str, FloatArray], BoolArray]:
         """Every response of the S built corners of the drawing ``points`` (11, 3) mm:
         name -> (S,), and whether each assembles with finite responses (S,)."""
-        from hardpoint.kinematics.response_kernel import FusedResponses
-
-        kernel = self._kernel.get("fused")
-        if kernel is None:
-            kernel = FusedResponses(self.baseline, self.travel_mm)
-            self._kernel["fused"] = kernel
-        assert isinstance(kernel, FusedResponses)
+        kernel = self.kernel
         drawn = np.asarray(points, dtype=np.float64)
         built = drawn[None] + self.offsets
         static = (None if self.alignment == "aligned"
@@ -399,33 +396,23 @@ TIGHTEN_MAX = 6
 halved more than once)."""
 
 
-def _coordinate_columns(tolerances: Tolerances) -> list[tuple[str, int, int]]:
-    return [(name, *variable_index(name)) for name in tolerances.coordinates]
-
-
 def allocate(built: BuiltCorners, tolerances: Tolerances, points: FloatArray,
              constraints: ConstraintSet, min_yield: float) -> Allocation:
     """Variance shares of every toleranced coordinate in every constraint at the drawing
     ``points``, and, when the yield's lower 95 % bound misses ``min_yield``, the tolerances
     to halve (each verified by Monte Carlo on the same samples)."""
-    cols = _coordinate_columns(tolerances)
+    cols = [(name, *rc) for name, rc in zip(tolerances.coordinates,
+                                             coordinate_index(tolerances), strict=True)]
     X = np.column_stack([built.offsets[:, r, c] for _, r, c in cols])
     r, ok = built.responses(points)
+    fits = regression_contributions(X, constraints.values(r), ok, tolerances.coordinates)
     shares: dict[str, dict[str, float]] = {}
     r2: dict[str, float] = {}
-    for c in constraints:
-        y = c.value(r)[ok]
-        Xo = X[ok]
-        A = np.column_stack([np.ones(Xo.shape[0]), Xo])
-        coef, *_ = np.linalg.lstsq(A, y, rcond=None)
-        var_y = float(np.var(y))
-        if var_y <= 0.0:
-            shares[c.name], r2[c.name] = {}, 1.0
-            continue
-        part = coef[1:] ** 2 * np.var(Xo, axis=0) / var_y
-        r2[c.name] = float(1.0 - np.var(y - A @ coef) / var_y)
-        top = np.argsort(part)[::-1][:5]
-        shares[c.name] = {cols[i][0]: float(part[i]) for i in top}
+    for name, fit in fits.items():
+        r2[name] = fit["r_squared"]
+        top = sorted(fit["share_pct"].items(), key=lambda kv: kv[1], reverse=True)[:5]
+        shares[name] = {} if not math.isfinite(fit["r_squared"]) else {
+            coord: pct / 100.0 for coord, pct in top}
     tightenings: list[Tightening] = []
     current = built
     scale = {name: float(tolerances.scale_mm[rr, cc]) for name, rr, cc in cols}
@@ -448,7 +435,7 @@ def allocate(built: BuiltCorners, tolerances: Tolerances, points: FloatArray,
         rr, cc = variable_index(pick)
         offsets = np.array(current.offsets)
         offsets[:, rr, cc] *= 0.5
-        current = replace(current, offsets=offsets, _kernel=current._kernel)
+        current = replace(current, offsets=offsets)
         now = current.judge(points, constraints)
         tightenings.append(Tightening(pick, scale[pick], 0.5 * scale[pick], now))
         scale[pick] *= 0.5
@@ -546,9 +533,6 @@ def _search(result: OptimizationResult, exact: ExactModel, search: BuiltCorners,
     hardpoint coordinate."""
     nominal_points = np.asarray(result.chosen_corner.points, dtype=np.float64)
 
-    def exact_responses(points: FloatArray) -> dict[str, FloatArray]:
-        return _responses_of(exact, points)
-
     steps: list[BuildReadyStep] = []
     notes: list[str] = []
     found: dict[float, tuple[FloatArray, float]] = {}
@@ -576,7 +560,7 @@ def _search(result: OptimizationResult, exact: ExactModel, search: BuiltCorners,
                 sigma = search.scatter(space.to_points(x[None])[0], constraints)
             pts = round_to_grid(space.to_points(x[None])[0], s.drawing_resolution_mm)
             y = search.judge(pts, constraints).value
-            F = tuple(float(v) for v in objectives(exact_responses(pts), expressions)[0])
+            F = tuple(float(v) for v in objectives(_responses_of(exact, pts), expressions)[0])
             steps.append(BuildReadyStep(k, space.n_variables, True, y, F, capped))
             return pts, y
 
@@ -635,9 +619,6 @@ def build_ready(result: OptimizationResult, settings: BuildReadySettings | None 
     w = tuple(float(v) for v in (weights if weights is not None else result.weights))
     exact = ExactModel(baseline, travel)
 
-    def exact_responses(points: FloatArray) -> dict[str, FloatArray]:
-        return _responses_of(exact, points)
-
     search = BuiltCorners.sample(baseline, tol, s.samples, s.seed, travel, s.alignment)
     check = BuiltCorners.sample(baseline, tol, s.check_samples, s.seed + 1, travel,
                                 s.alignment)
@@ -656,15 +637,15 @@ def build_ready(result: OptimizationResult, settings: BuildReadySettings | None 
     if met:
         scored = []
         for kk, (pts, _) in found.items():
-            F = objectives(exact_responses(pts), expressions)[0]
+            F = objectives(_responses_of(exact, pts), expressions)[0]
             scored.append((float(np.dot(F, w)), kk, pts))
         _, k_best, best_points = min(scored, key=lambda t: (t[0], t[1]))
     delivered_points = best_points
     name = f"{baseline.name}-build-ready" if met else f"{baseline.name}-best-yield"
     best = baseline.with_points(delivered_points, name=name)
     nominal = baseline.with_points(nominal_points, name=f"{baseline.name}-nominal")
-    nominal_r = exact_responses(nominal_points)
-    delivered_r = exact_responses(delivered_points)
+    nominal_r = _responses_of(exact, nominal_points)
+    delivered_r = _responses_of(exact, delivered_points)
     widened = tuple(v for v in space.variables if v not in result.space.variables)
     allocation = allocate(check, tol, delivered_points, constraints, s.min_yield)
     base_points = np.asarray(baseline.points, dtype=np.float64)
@@ -683,7 +664,7 @@ def build_ready(result: OptimizationResult, settings: BuildReadySettings | None 
         notes=tuple(notes), elapsed_s=time.perf_counter() - t0, travel_mm=travel,
         allocation=allocation,
         baseline_check=check.judge(base_points, constraints),
-        baseline_responses={k: float(v[0]) for k, v in exact_responses(base_points).items()})
+        baseline_responses={k: float(v[0]) for k, v in _responses_of(exact, base_points).items()})
 
 
 T = TypeVar("T")

@@ -45,17 +45,16 @@ from hardpoint.doe.tolerance import (
     Statistics,
     Yield,
     meets_constraints,
-    offsets_from_unit,
     percentile_band,
+    sampled_offsets,
     statistics,
-    unit_samples,
     yield_of,
 )
 from hardpoint.errors import InputError
 from hardpoint.executor import Executor, InProcessExecutor, concatenate, run_chunked
 from hardpoint.io.checks import MAX_ROBUST_SAMPLES, check_count
 from hardpoint.io.documents import finite_or_none
-from hardpoint.names import POINTS, RESPONSES, variable_index
+from hardpoint.names import POINTS, RESPONSES
 from hardpoint.optim.constraints import ConstraintSet
 from hardpoint.optim.optimize import (
     OBJECTIVES,
@@ -228,16 +227,8 @@ class RobustModel:
 
     @functools.cached_property
     def _offsets(self) -> FloatArray:
-        tol = self.tolerances_used
-        coords = tol.coordinates
-        if not coords:
-            raise InputError("robust", "tolerances", 0, "every tolerance is 0: nothing varies")
-        u = unit_samples(len(coords), self.settings.samples, self.settings.seed)
-        flat = offsets_from_unit(tol, u)
-        out = np.zeros((self.settings.samples, *self.corner.points.shape))
-        for k, name in enumerate(coords):
-            r, c = variable_index(name)
-            out[:, r, c] = flat[:, k]
+        out = sampled_offsets(self.tolerances_used, self.settings.samples, self.settings.seed,
+                              source="robust")
         out.setflags(write=False)
         return out
 
