@@ -39,8 +39,6 @@ from hardpoint.defaults import (
     GENERATIONS,
     OBJECTIVES,
     OPTIMIZATION_MODES,
-    PAPER_CONSTRAINTS,
-    PAPER_WINDOWS,
     POPULATION,
     RESTARTS,
     SEED,
@@ -219,23 +217,18 @@ def run(args: argparse.Namespace) -> int:
     corner = corner_from_args(args)
     baseline = None
     if "relative" in CONSTRAINT_PROFILES.get(args.profile, ()):
-        from hardpoint.kinematics.responses import evaluate_points
+        from hardpoint.optim.constraints import baseline_values
 
-        r, _ = evaluate_points(corner, corner.points[None], travel_from_args(args).samples_mm(),
-                               names=("Cs", "Cx", "Ts", "Tx", "Sm", "Ctm"))
-        baseline = {k: float(v[0]) for k, v in r.items()}
+        baseline = baseline_values(corner, travel_from_args(args).samples_mm())
     constraints = configured(profile(args.profile, baseline=baseline),
                              bounds=[parse_bounds(item) for item in args.constraint],
                              remove=args.no_constraint)
     if baseline is None and not (args.preset or "").lower().startswith("lunar-rover"):
-        from hardpoint.io.study_file import foreign_windows_note
+        from hardpoint.io.study_file import foreign_windows_note, kept_paper_windows
 
-        kept = [c.name for c in constraints if c.name in PAPER_WINDOWS
-                and (c.expression, c.lower, c.upper) == PAPER_CONSTRAINTS.get(c.name)]
+        kept = kept_paper_windows(constraints)
         if kept:
-            print(foreign_windows_note(kept).replace(
-                'profile = "relative+guards"', "--profile relative+guards").replace(
-                "in [constraints]", "with --constraint"))
+            print(foreign_windows_note(kept, command_line=True))
     objectives = _objectives(args.objectives)
     tolerance = Tolerance(deg=args.tolerance_deg, mm=args.tolerance_mm)
     options = OptimizeOptions(

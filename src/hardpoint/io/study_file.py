@@ -13,10 +13,10 @@ import math
 import os
 import tomllib
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from hardpoint import defaults as d
 from hardpoint.corner import Corner
@@ -817,15 +817,34 @@ def foreign_windows(settings: StudySettings) -> tuple[str, ...]:
     corner keeps at their defaults; empty for the lunar-rover preset."""
     if settings.corner_file is None and str(settings.corner_preset).startswith("lunar-rover"):
         return ()  # the lunar rover and its published variant
-    return tuple(c.name for c in settings.constraints
-                 if c.name in d.PAPER_WINDOWS and not c.relative
+    return kept_paper_windows(c for c in settings.constraints if not c.relative)
+
+
+class _Bounded(Protocol):
+    @property
+    def name(self) -> str: ...
+    @property
+    def expression(self) -> str: ...
+    @property
+    def lower(self) -> float | None: ...
+    @property
+    def upper(self) -> float | None: ...
+
+
+def kept_paper_windows(constraints: Iterable[_Bounded]) -> tuple[str, ...]:
+    """The names of ``constraints`` that are one of the source's absolute windows
+    (:data:`hardpoint.defaults.PAPER_WINDOWS`) with its default bounds (a study-file
+    setting or a :class:`~hardpoint.optim.constraints.Constraint`)."""
+    return tuple(c.name for c in constraints if c.name in d.PAPER_WINDOWS
                  and (c.expression, c.lower, c.upper) == d.PAPER_CONSTRAINTS.get(c.name))
 
 
-def foreign_windows_note(names: Sequence[str]) -> str:
-    """The one line that says so, and what to do."""
+def foreign_windows_note(names: Sequence[str], command_line: bool = False) -> str:
+    """The one line that says so, and what to do (in the words of the study file, or of
+    ``hardpoint optimize`` with ``command_line``)."""
     table = ", ".join(f"{n} [{d.PAPER_CONSTRAINTS[n][1]}, {d.PAPER_CONSTRAINTS[n][2]}]"
                       for n in names)
+    how = ("set them with --constraint, or use --profile relative+guards" if command_line
+           else 'set them in [constraints], or use profile = "relative+guards"')
     return (f"note: the constraint windows {table} are the source study's, set for the lunar "
-            "rover; for this corner set them in [constraints], or use profile = "
-            "\"relative+guards\" (windows around this corner's own values)")
+            f"rover; for this corner {how} (windows around this corner's own values)")

@@ -36,6 +36,7 @@ import numpy as np
 import numpy.typing as npt
 
 from hardpoint import defaults
+from hardpoint.corner import Corner
 from hardpoint.errors import InputError
 from hardpoint.expressions import parse_expression
 from hardpoint.names import EXPRESSION_NAMES, RESPONSE_UNITS, RESPONSES, STEERED_RESPONSES
@@ -409,6 +410,17 @@ def profile(name: str, source: str = "command line", key: str = "--profile",
     if baseline is None:
         raise InputError(source, key, name, "a relative profile needs the baseline's responses")
     return relative(base, baseline)
+
+
+def baseline_values(corner: Corner, travel_mm: npt.ArrayLike | None = None
+                    ) -> dict[str, float]:
+    """The baseline's responses that the windows of :data:`RELATIVE_WINDOWS` are placed
+    around (exact kinematics over ``travel_mm``)."""
+    from hardpoint.kinematics.responses import evaluate_points
+
+    names = tuple(dict.fromkeys(r for c in RELATIVE_WINDOWS for r in c.terms))
+    r, _ = evaluate_points(corner, corner.points[None], travel_mm, names=names)
+    return {k: float(v[0]) for k, v in r.items()}
 
 
 def relative(constraints: ConstraintSet, baseline: Mapping[str, float]) -> ConstraintSet:

@@ -248,16 +248,10 @@ def run_optimize(corner: Corner, options: OptimizeOptions, out: str | Path, *,
     nominal = nominal.with_baseline(corner)
     br_summary: BuildReadySummary | None = None
     delivered = result
-    from hardpoint.expressions import parse_expression
-    from hardpoint.names import STEERED_RESPONSES
-
-    steered = [n for n in (*options.constraints.steered,
-                           *(r for t in options.objectives
-                             for r in parse_expression(t, "objectives")))
-               if n in STEERED_RESPONSES]
+    steered = options.steered_responses
     if options.build_ready is not None and steered:
         log(f"  build-ready: skipped (it judges built corners at the design's steering only; "
-            f"{', '.join(sorted(set(steered)))} need the full-lock evaluation): chosen.toml is "
+            f"{', '.join(steered)} need the full-lock evaluation): chosen.toml is "
             "the on-paper optimum")
     elif options.build_ready is not None and options.robust is None and result.any_feasible:
         log(f"  build-ready: yield >= {100 * options.build_ready.min_yield:g} % of corners "

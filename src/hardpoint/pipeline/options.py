@@ -235,23 +235,29 @@ class OptimizeOptions:
     """How the compromise is picked: ``"literal"`` weights in degrees, or ``"scaled"``."""
 
     @property
+    def steered_responses(self) -> tuple[str, ...]:
+        """The guards at full lock the constraints and objectives use (they need the
+        ``steered`` evaluation), sorted."""
+        from hardpoint.expressions import parse_expression
+
+        return tuple(sorted(set(self.constraints.steered).union(
+            n for text in self.objectives for n in parse_expression(text, "objectives")
+            if n in STEERED_RESPONSES)))
+
+    @property
     def screen_by(self) -> tuple[str, ...]:
         """The responses a DOE selection run for this optimisation ranks the variables by:
         every response its objectives and constraints use."""
         return used_responses(self.objectives, self.constraints)
 
     def __post_init__(self) -> None:
-        from hardpoint.expressions import parse_expression
-
-        lock = set(self.constraints.steered).union(
-            n for text in self.objectives for n in parse_expression(text, "objectives")
-            if n in STEERED_RESPONSES)
+        lock = self.steered_responses
         if self.robust is not None and (self.mode != "exact" or self.steered is not None):
             raise InputError("command line", "--robust", self.mode,
                              "a robust optimisation needs --mode exact and no full-lock guards")
         if lock and self.steered is None:
             raise InputError("options", "steered.rack_mm", None,
-                             f"{', '.join(sorted(lock))} need the full-lock rack travel "
+                             f"{', '.join(lock)} need the full-lock rack travel "
                              "(a [steered] table in the study file)")
         for key, least in (("restarts", 1), ("feasibility_starts", 0)):
             value = getattr(self, key)

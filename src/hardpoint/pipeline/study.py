@@ -49,6 +49,7 @@ from hardpoint.optim.constraints import (
     DEFAULT_CONSTRAINTS,
     ConstraintSet,
     Tolerance,
+    baseline_values,
     configured,
     used_responses,
 )
@@ -132,12 +133,7 @@ def study_constraints(settings: StudySettings) -> ConstraintSet:
     wanted = {c.name for c in settings.constraints}
     baseline: dict[str, float] = {}
     if any(c.relative for c in settings.constraints):
-        from hardpoint.kinematics.responses import evaluate_points
-
-        corner = settings.corner()
-        r, _ = evaluate_points(corner, corner.points[None], settings.travel_mm(),
-                               names=("Cs", "Cx", "Ts", "Tx", "Sm", "Ctm"))
-        baseline = {k: float(v[0]) for k, v in r.items()}
+        baseline = baseline_values(settings.corner(), settings.travel_mm())
 
     def bound(c: ConstraintSetting, value: float | None) -> float | None:
         if value is None or not c.relative:
