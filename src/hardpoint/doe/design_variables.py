@@ -245,6 +245,18 @@ class DesignSpace:
         """Map coordinates ``X`` (n, k), mm, to coded levels ``(X - baseline) / h``."""
         return (np.asarray(X, dtype=np.float64) - self.baseline_mm) / self.half_range_mm
 
+    def on_bound(self, x: npt.ArrayLike, within_mm: float = 1e-6) -> tuple[str, ...]:
+        """The variables of one design ``x`` (n_variables,) mm within ``within_mm`` of their
+        box, e.g. ``"uca_outer.z (upper)"``."""
+        out = []
+        for name, v, lo, hi in zip(self.variables, np.asarray(x, dtype=np.float64),
+                                   self.lower_mm, self.upper_mm, strict=True):
+            if v <= lo + within_mm:
+                out.append(f"{name} (lower)")
+            elif v >= hi - within_mm:
+                out.append(f"{name} (upper)")
+        return tuple(out)
+
     def within_bounds(self, X: npt.ArrayLike) -> npt.NDArray[np.bool_]:
         """Return, per design (n,), whether every variable lies within its bounds."""
         arr = self.check_designs(X)

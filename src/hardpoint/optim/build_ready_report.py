@@ -174,15 +174,8 @@ class BuildReadySummary(Document):
         space = br.space
 
         def near_box(points: np.ndarray) -> tuple[str, ...]:
-            out = []
-            for v, lo, hi in zip(space.variables, space.lower_mm, space.upper_mm,
-                                 strict=True):
-                x = float(points[variable_index(v)])
-                if x <= lo + NEAR_BOX_MM:
-                    out.append(f"{v} (lower)")
-                elif x >= hi - NEAR_BOX_MM:
-                    out.append(f"{v} (upper)")
-            return tuple(out)
+            x = [points[variable_index(v)] for v in space.variables]
+            return space.on_bound(x, NEAR_BOX_MM)
 
         on_bound = {"baseline": (), "nominal": near_box(np.asarray(br.nominal.points)),
                     "delivered": near_box(np.asarray(br.best.points))}

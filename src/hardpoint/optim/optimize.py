@@ -537,15 +537,7 @@ class OptimizationResult:
     def on_bound(self) -> tuple[str, ...]:
         """Variables of the chosen design within 1e-6 mm of their box, e.g.
         ``"uca_outer.z (upper)"``."""
-        x = self.X[self.chosen]
-        out = []
-        for name, v, lo, hi in zip(self.variables, x, self.space.lower_mm, self.space.upper_mm,
-                                   strict=True):
-            if v <= lo + 1e-6:
-                out.append(f"{name} (lower)")
-            elif v >= hi - 1e-6:
-                out.append(f"{name} (upper)")
-        return tuple(out)
+        return self.space.on_bound(self.X[self.chosen])
 
     @property
     def floors(self) -> dict[str, float | None]:
