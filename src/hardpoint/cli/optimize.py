@@ -292,6 +292,8 @@ def search_lines(result: OptimizationResult) -> list[str]:
 def build_ready_lines(br: BuildReadySummary) -> list[str]:
     """The build-ready design beside the on-paper optimum: objectives, wear, yield, the
     constraints near their limits and the tolerances to tighten."""
+    from hardpoint.optim.build_ready_report import NEAR_BOX_MM, tightening_text
+
     b, n, d = (br.designs[k] for k in ("baseline", "nominal", "delivered"))
     lines = [br.headline()]
     width = max(len(k) for k in (*d.objectives, "wear work W, N·mm"))
@@ -309,7 +311,7 @@ def build_ready_lines(br: BuildReadySummary) -> list[str]:
     near_d = d.near_limits(br.sigma)
     lines.append(f"within 1 sigma of a limit: on paper {len(near_n)} "
                  f"({', '.join(near_n) or 'none'}), delivered {len(near_d)} "
-                 f"({', '.join(near_d) or 'none'}); within 0.1 mm of the box: on paper "
+                 f"({', '.join(near_d) or 'none'}); within {NEAR_BOX_MM:g} mm of the box: on paper "
                  f"{len(n.on_bound)}, delivered {len(d.on_bound)} of {len(br.variables)} "
                  "coordinates")
     cost = br.margin_cost()
@@ -318,10 +320,7 @@ def build_ready_lines(br: BuildReadySummary) -> list[str]:
                  + f" deg against the on-paper optimum ({shift})")
     for note in br.notes:
         lines.append(f"note: {note}")
-    for t in br.tightenings:
-        lines.append(f"tighten {t['coordinate']} from ±{t['from_mm']:g} to ±{t['to_mm']:g} "
-                     f"mm: yield {100 * t['yield']:.2f} % [{100 * t['ci_low']:.2f}, "
-                     f"{100 * t['ci_high']:.2f}]")
+    lines += [tightening_text(t) for t in br.tightenings]
     return lines
 
 

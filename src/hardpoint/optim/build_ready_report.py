@@ -4,6 +4,7 @@ baseline, each judged as built (:class:`BuildReadySummary`, a typed document).""
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -27,6 +28,14 @@ few hundredths of a millimetre short of a bound it presses against)."""
 NARROW_SIGMA = 1.0
 """A constraint whose margin is below this many sigma of its build scatter is counted as
 near its limit."""
+
+
+def tightening_text(t: Mapping[str, Any]) -> str:
+    """One tightening of the allocation in words, e.g. ``tighten uca_outer.z from ±0.5 to
+    ±0.25 mm (yield 99.58 % [99.34, 99.75])``."""
+    return (f"tighten {t['coordinate']} from ±{t['from_mm']:g} to ±{t['to_mm']:g} mm "
+            f"(yield {100 * t['yield']:.2f} % [{100 * t['ci_low']:.2f}, "
+            f"{100 * t['ci_high']:.2f}])")
 
 
 def _num(f: Fields, key: str) -> float:
@@ -258,6 +267,12 @@ class BuildReadySummary(Document):
                 f"on-paper optimum {100 * n.yield_value:.2f} %")
 
 
-__all__ = ["BUILD_READY_KIND", "BUILD_READY_VERSION", "DESIGNS", "NEAR_BOX_MM",
-           "BuildReadySummary",
-           "Judgement"]
+__all__ = [
+    "BUILD_READY_KIND",
+    "BUILD_READY_VERSION",
+    "DESIGNS",
+    "NEAR_BOX_MM",
+    "BuildReadySummary",
+    "Judgement",
+    "tightening_text",
+]

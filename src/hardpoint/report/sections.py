@@ -22,7 +22,7 @@ from hardpoint.kinematics.outline import pose_outlines
 from hardpoint.kinematics.responses import baseline_kpi_deg
 from hardpoint.kinematics.sweep import Sweep, sweep
 from hardpoint.names import POINTS, RESPONSE_DESCRIPTIONS, dv_number
-from hardpoint.optim.build_ready_report import NEAR_BOX_MM, BuildReadySummary
+from hardpoint.optim.build_ready_report import NEAR_BOX_MM, BuildReadySummary, tightening_text
 from hardpoint.optim.constraints import parse_expression
 from hardpoint.optim.robust_report import (
     NOMINAL_OPTIMUM,
@@ -317,10 +317,7 @@ def build_ready_next_step(doc: BuildReadySummary) -> tuple[str, str]:
         return "none needed: build-ready with margin (lower 95 % bound of the yield above " \
                "the target)", "good"
     if doc.tightenings:
-        t = doc.tightenings[0]
-        what = (f"tighten {t['coordinate']} from ±{t['from_mm']:g} to ±{t['to_mm']:g} mm "
-                f"(yield {100 * t['yield']:.2f} % [{100 * t['ci_low']:.2f}, "
-                f"{100 * t['ci_high']:.2f}])")
+        what = tightening_text(doc.tightenings[0])
         if not doc.met:
             return f"not build-ready: {what}, or loosen the constraints", "bad"
         return f"build-ready, but only just (lower 95 % bound below the target): {what}", \

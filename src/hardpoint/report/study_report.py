@@ -193,7 +193,7 @@ def outcome_lines(settings: StudySettings, out: Path, report_path: Path) -> list
                      f"({met})")
     br_path = out / settings.chosen_stage / "build_ready.json"
     if br_path.is_file():
-        from hardpoint.optim.build_ready_report import BuildReadySummary
+        from hardpoint.optim.build_ready_report import BuildReadySummary, tightening_text
 
         br = BuildReadySummary.load(br_path)
         d, n = br.designs["delivered"], br.designs["nominal"]
@@ -207,9 +207,7 @@ def outcome_lines(settings: StudySettings, out: Path, report_path: Path) -> list
             + f" deg, W {d.responses.get('W') or math.nan:.1f} N·mm, "
             f"{len(d.near_limits(br.sigma))} within 1 sigma")
         for t in br.tightenings[:1]:
-            lines.append(f"  to widen the margin: tighten {t['coordinate']} from "
-                         f"±{t['from_mm']:g} to ±{t['to_mm']:g} mm (yield "
-                         f"{100 * t['yield']:.2f} %)")
+            lines.append(f"  to widen the margin: {tightening_text(t)}")
     lines.append(f"report: {report_path}")
     return lines
 
