@@ -21,15 +21,17 @@ from hardpoint.doe.tolerance import meets_constraints, run_tolerance, yield_of
 from hardpoint.errors import InputError
 from hardpoint.io.corner_file import load, load_preset, parse
 from hardpoint.io.study_file import load as load_study
+from hardpoint.kinematics.alignment import (
+    KNUCKLE_POINTS,
+    as_built_alignment_deg,
+    knuckle_rotation,
+)
 from hardpoint.names import POINT_INDEX
 from hardpoint.optim.build_ready import (
-    KNUCKLE_POINTS,
     BuildReadySettings,
     BuiltCorners,
     aim_yield,
-    as_built_alignment_deg,
     build_ready,
-    knuckle_rotation,
     round_to_grid,
     search_shift,
     shifted,

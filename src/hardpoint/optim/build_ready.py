@@ -70,11 +70,7 @@ from hardpoint.doe.tolerance import (
     yield_of,
 )
 from hardpoint.errors import InputError
-from hardpoint.kinematics.alignment import (
-    KNUCKLE_POINTS,
-    as_built_alignment_deg,
-    knuckle_rotation,
-)
+from hardpoint.kinematics.alignment import as_built_alignment_deg
 from hardpoint.names import DESIGN_VARIABLES, RESPONSES, variable_index
 from hardpoint.optim.constraints import ConstraintSet
 from hardpoint.optim.feasibility import find_feasible, improve
@@ -791,7 +787,6 @@ def _normal_ppf(p: float) -> float:
 
 __all__ = [
     "ALIGNMENTS",
-    "KNUCKLE_POINTS",
     "Allocation",
     "BuildReadyResult",
     "BuildReadySettings",
@@ -799,10 +794,8 @@ __all__ = [
     "BuiltCorners",
     "Tightening",
     "allocate",
-    "as_built_alignment_deg",
     "build_ready",
     "delivered_result",
-    "knuckle_rotation",
     "round_to_grid",
     "search_shift",
     "shifted",
