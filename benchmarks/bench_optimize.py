@@ -153,8 +153,8 @@ def main() -> None:
     print(f"f1 = Cx - Cs: {before[0]:.4f} -> {after[0]:.12f} deg; "
           f"f2 = Tx - Ts: {before[1]:.4f} -> {after[1]:.12f} deg")
     for row in result.constraint_report():
-        flag = "ok" if row["satisfied"] else "VIOLATED"
-        print(f"  {row['name']:<6} {row['value']:>10.4f} {row['unit']:<4} {flag}")
+        flag = "ok" if row.satisfied else "VIOLATED"
+        print(f"  {row.name:<6} {row.value:>10.4f} {row.unit:<4} {flag}")
     print(f"seconds={seconds:.3f} seconds_per_run={sum(run_s) / max(len(run_s), 1):.3f} "
           f"camber_change_reduction_pct={reduction[0]:.2f} "
           f"toe_change_reduction_pct={reduction[1]:.2f} feasible={result.any_feasible} "

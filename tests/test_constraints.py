@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import json
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -9,6 +12,7 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
 from hardpoint.errors import InputError
+from hardpoint.io.documents import Fields
 from hardpoint.names import RESPONSES
 from hardpoint.optim.constraints import (
     DEFAULT_CONSTRAINTS,
@@ -17,9 +21,11 @@ from hardpoint.optim.constraints import (
     PAPER_CONSTRAINTS,
     PROFILES,
     Constraint,
+    ConstraintCheck,
     ConstraintSet,
     Slack,
     configured,
+    interval_text,
     parse_bounds,
     parse_expression,
     profile,
@@ -121,31 +127,50 @@ def test_set_evaluates_all_columns_in_order() -> None:
 
 def test_report_rows_name_the_violation() -> None:
     r = _responses(Cs=-3.5, Cx=0.5, Ts=-0.5, Tx=2.5, Sm=10.0, Ctm=6.0, Km=0.0)
-    rows = {row["name"]: row for row in PAPER_CONSTRAINTS.report(r)}
-    assert rows["Tx"]["satisfied"] is False
-    assert rows["Tx"]["g"] == pytest.approx(0.5)
-    assert rows["Tx"]["value"] == pytest.approx(2.5)
-    assert rows["Tx"]["margin"] == pytest.approx(-0.5)
-    assert rows["Sm"]["margin"] == pytest.approx(5.0)  # 15 - 10 mm
-    assert rows["Cs"]["margin"] == pytest.approx(0.5)  # nearer bound: -3 - (-3.5)
-    assert all(row["satisfied"] for name, row in rows.items() if name != "Tx")
+    rows = {row.name: row for row in PAPER_CONSTRAINTS.report(r)}
+    assert rows["Tx"].satisfied is False
+    assert rows["Tx"].g == pytest.approx(0.5)
+    assert rows["Tx"].value == pytest.approx(2.5)
+    assert rows["Tx"].margin == pytest.approx(-0.5)
+    assert rows["Sm"].margin == pytest.approx(5.0)  # 15 - 10 mm
+    assert rows["Cs"].margin == pytest.approx(0.5)  # nearer bound: -3 - (-3.5)
+    assert all(row.satisfied for name, row in rows.items() if name != "Tx")
+
+
+def test_a_check_is_the_row_the_study_stores_and_reads_back() -> None:
+    # one shape from the evaluation to summary.json and back: the JSON round trip is exact,
+    # and a design without a value (it cannot assemble) is not met and says so
+    r = _responses(Cs=-3.5, Cx=0.5, Ts=-0.5, Tx=2.5, Sm=math.nan, Ctm=6.0, Km=0.0)
+    checks = PAPER_CONSTRAINTS.report(r)
+    assert all(isinstance(c, ConstraintCheck) for c in checks)
+    for c in checks:
+        again = ConstraintCheck.from_fields(Fields(json.loads(json.dumps(c.to_dict())), "t"))
+        assert again == c
+    sm = next(c for c in checks if c.name == "Sm")
+    assert (sm.value, sm.g, sm.margin, sm.satisfied, sm.assessed) == (None, None, None,
+                                                                      False, False)
+    assert sm.describe() == "0 <= Sm <= 15 mm" and sm.bounds_text == "[0, 15] mm"
+    assert interval_text(None, 2.0, "deg") == "[−∞, 2] deg"
+    assert interval_text(1.0, None) == "[1, +∞]"
+    tx = next(c for c in checks if c.name == "Tx")
+    assert tx.assessed and tx.describe() == PAPER_CONSTRAINTS["Tx"].describe()
 
 
 def test_tolerance_decides_met_on_the_boundary() -> None:
     # Tx over its bound by 2e-9 deg and Sm by 5e-5 mm: met within 1e-6 deg / 1e-4 mm
     r = _responses(Cs=-3.5, Cx=0.5, Ts=-0.5, Tx=2.0 + 2e-9, Sm=15.0 + 5e-5, Ctm=6.0, Km=0.0)
-    rows = {row["name"]: row for row in PAPER_CONSTRAINTS.report(r)}
-    assert rows["Tx"]["satisfied"] and rows["Sm"]["satisfied"]
-    assert rows["Tx"]["margin"] < 0.0 and rows["Tx"]["tolerance"] == 1e-6
+    rows = {row.name: row for row in PAPER_CONSTRAINTS.report(r)}
+    assert rows["Tx"].satisfied and rows["Sm"].satisfied
+    assert rows["Tx"].margin < 0.0 and rows["Tx"].tolerance == 1e-6
     assert np.all(PAPER_CONSTRAINTS.g_tolerant(r) <= 0.0)
     assert np.any(PAPER_CONSTRAINTS.g(r) > 0.0)
     # ... but not by 1e-5 deg, nor with a zero tolerance
     r["Tx"] = np.array([2.0 + 1e-5])
-    assert not {row["name"]: row for row in PAPER_CONSTRAINTS.report(r)}["Tx"]["satisfied"]
+    assert not {row.name: row for row in PAPER_CONSTRAINTS.report(r)}["Tx"].satisfied
     strict = Slack(deg=0.0, mm=0.0, nmm=0.0)
     r["Tx"] = np.array([2.0 + 2e-9])
-    assert not {row["name"]: row
-                for row in PAPER_CONSTRAINTS.report(r, strict)}["Tx"]["satisfied"]
+    assert not {row.name: row
+                for row in PAPER_CONSTRAINTS.report(r, strict)}["Tx"].satisfied
     with pytest.raises(InputError, match="deg"):
         Slack(deg=-1.0)
 

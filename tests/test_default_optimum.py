@@ -56,9 +56,9 @@ def test_default_optimum_meets_every_paper_constraint_and_guard(rover, default_r
     assert result.any_feasible, result.message
     assert result.feasibility is not None and result.feasibility.feasible
     rows = result.constraint_report()
-    assert {r["name"] for r in rows} >= {"Cs", "Tx", "caster_range_deg", "trail_min_mm",
+    assert {r.name for r in rows} >= {"Cs", "Tx", "caster_range_deg", "trail_min_mm",
                                           "scrub_change_max_mm", "kpi_range_deg"}
-    assert all(r["satisfied"] for r in rows), [r for r in rows if not r["satisfied"]]
+    assert all(r.satisfied for r in rows), [r for r in rows if not r.satisfied]
     # re-simulated from the written corner file with the plain sweep path
     chosen = load(default_run.files[0].parent / "chosen.toml")
     values = _independent(chosen, rover)

@@ -54,8 +54,8 @@ def test_readme_baseline_alignment() -> None:
     # the baseline violates Tx <= 2, Ts <= 0 and Sm <= 15, and only those; it meets every
     # stroke-wide guard (caster range 0.68, KPI range 5.06 deg, trail >= -2.46 mm)
     for constraints in (PAPER_CONSTRAINTS, DEFAULT_CONSTRAINTS):
-        violated = {row["name"] for row in constraints.report(
-            {k: np.array([v]) for k, v in r.items()}) if not row["satisfied"]}
+        violated = {row.name for row in constraints.report(
+            {k: np.array([v]) for k, v in r.items()}) if not row.satisfied}
         assert violated == {"Tx", "Ts", "Sm"}
     assert (round(r["caster_range_deg"], 2), round(r["kpi_range_deg"], 2),
             round(r["trail_min_mm"], 2), r["scrub_change_max_mm"]) == (0.68, 5.06, -2.46, 0.0)

@@ -343,7 +343,7 @@ def test_no_feasible_design_reports_the_least_violating(rover) -> None:
     assert res.CV[0] == pytest.approx(res.history[-1].min_cv)
     assert res.CV[0] == pytest.approx((10.0 - (-3.5 + 0.01 * 20.0)) / 1.0, abs=1e-3)
     rows = res.constraint_report()
-    assert rows[0]["satisfied"] is False and rows[0]["value"] == pytest.approx(-3.3, abs=1e-3)
+    assert rows[0].satisfied is False and rows[0].value == pytest.approx(-3.3, abs=1e-3)
 
 
 def test_failed_designs_never_crash_and_are_avoided(rover) -> None:
@@ -482,7 +482,7 @@ def test_chosen_design_of_a_short_run_meets_every_constraint(rover, tmp_path) ->
     # better than the baseline in both objectives, and the objectives are the responses
     assert np.all(res.F[res.chosen] < res.baseline_F)
     assert_allclose(res.F[res.chosen], [values["Cx"] - values["Cs"], values["Tx"] - values["Ts"]])
-    assert all(row["satisfied"] for row in res.constraint_report())
+    assert all(row.satisfied for row in res.constraint_report())
     assert np.all(res.X >= res.space.lower_mm - 1e-9) and np.all(res.X <= res.space.upper_mm + 1e-9)
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ from hardpoint.kinematics.oracle import agreement, camber_toe_deg
 from hardpoint.kinematics.outline import pose_outlines
 from hardpoint.kinematics.sweep import sweep
 from hardpoint.names import POINT_INDEX
+from hardpoint.optim.constraints import Constraint, ConstraintSet
 from hardpoint.plotting.bands import constraint_bands
 from hardpoint.plotting.geometry import corner_figure
 from hardpoint.plotting.optimize import pareto_points_figure
@@ -184,14 +186,19 @@ def test_constraint_bands_sit_where_each_response_is_measured() -> None:
 @given(st.floats(-10, 10), st.floats(-5, 5), st.floats(0.01, 5))
 def test_signed_margin_is_the_distance_inside_the_band(value, lower, width) -> None:
     upper = lower + width
-    c = ConstraintView("x", "x", lower, upper, "deg", value, lower <= value <= upper,
-                         None, None)
+    check, = ConstraintSet((Constraint("Cs", "Cs", lower, upper),)).report(
+        {"Cs": np.array([value])})
     inside = lower <= value <= upper
-    assert (c.margin >= 0.0) == inside
-    assert abs(c.margin) == pytest.approx(min(abs(value - lower), abs(value - upper))
-                                          if inside else (lower - value if value < lower
-                                                          else value - upper))
-    assert ConstraintView.margin_of(value, None, None) == math.inf
+    assert check.margin is not None and (check.margin >= 0.0) == inside
+    assert abs(check.margin) == pytest.approx(min(abs(value - lower), abs(value - upper))
+                                              if inside else (lower - value if value < lower
+                                                              else value - upper))
+    # a stored row without its margin: the report measures it from the value and bounds
+    assert ConstraintView(replace(check, margin=None), None).margin == pytest.approx(
+        check.margin, rel=0, abs=1e-12)
+    assert ConstraintView(replace(check, lower=None, upper=None, margin=None),
+                          None).margin == math.inf
+    assert ConstraintView(replace(check, value=None, margin=None), None).margin == -math.inf
 
 
 def test_variable_on_a_bound() -> None:

@@ -264,7 +264,9 @@ def test_a_design_that_cannot_assemble_says_where_and_why():
     assert ev.failure is not None and ev.failure in str(info.value)
     assert "fails at travel" in ev.failure
     assert all(math.isnan(v[1]) for v in ev.responses.values())
-    assert all(r.satisfied is None for r in ev.constraints[1])
+    # no value to judge: not assessed, and so not met
+    assert all(not r.assessed and r.value is None and r.margin is None and r.satisfied is False
+               for r in ev.constraints[1])
     assert ev.wear[1] is None and ev.wear[0] is not None
     assert np.isnan(ev.sweeps[1].toe_deg).any()
     assert np.isfinite(ev.sweeps[0].toe_deg).all()

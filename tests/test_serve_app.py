@@ -113,10 +113,10 @@ def test_an_edit_updates_toe_curve_and_constraints_as_the_sweep_does(http, deps)
     report = DEFAULT_CONSTRAINTS.report({k: np.atleast_1d(v) for k, v in want.items()})
     assert len(report) == len(got)
     for r in report:
-        status = got[f"constraint-{r['name']}"]["data-status"]
-        assert status == ("pass" if r["satisfied"] else "fail")
-        assert float(got[f"constraint-{r['name']}"]["data-value"]) == pytest.approx(
-            r["value"], rel=1e-12, abs=1e-12)
+        status = got[f"constraint-{r.name}"]["data-status"]
+        assert status == ("pass" if r.satisfied else "fail")
+        assert float(got[f"constraint-{r.name}"]["data-value"]) == pytest.approx(
+            r.value, rel=1e-12, abs=1e-12)
     deltas = page[json.dumps({"type": "delta", "var": "uca_outer.z"}, sort_keys=True,
                              separators=(",", ":"))]["children"]
     assert deltas == "-5.000"

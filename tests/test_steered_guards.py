@@ -22,12 +22,12 @@ def test_a_full_lock_guard_is_evaluated_and_reported(tmp_path) -> None:
                               steered=guards, population=8, generations=2, restarts=1,
                               feasibility_starts=1)
     run = run_optimize(rover, options, tmp_path)
-    row = next(r for r in run.result.constraint_report() if r["name"] == "scrub_lock_max_mm")
+    row = next(r for r in run.result.constraint_report() if r.name == "scrub_lock_max_mm")
     # the value reported for the chosen design is the steered analysis of that design
     expected, why = steered_responses(run.chosen, None, guards)
     assert why == [None]
-    assert row["value"] == pytest.approx(float(expected["scrub_lock_max_mm"][0]), abs=1e-9)
-    assert row["unit"] == "mm"
+    assert row.value == pytest.approx(float(expected["scrub_lock_max_mm"][0]), abs=1e-9)
+    assert row.unit == "mm"
     assert any(c.name == "scrub_lock_max_mm" for c in run.summary.constraints_chosen)
     # the build-ready stage judges built corners at the design's steering only: skipped
     assert run.build_ready is None and not (tmp_path / "build_ready.json").exists()

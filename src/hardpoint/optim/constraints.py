@@ -31,6 +31,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -39,6 +40,8 @@ from hardpoint import defaults
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError
 from hardpoint.expressions import parse_expression
+from hardpoint.io.codec import Coded, rest
+from hardpoint.io.documents import finite_or_none
 from hardpoint.names import (
     EXPRESSION_NAMES,
     LOAD_RESPONSES,
@@ -99,8 +102,41 @@ class Slack:
 DEFAULT_SLACK = Slack()
 
 
+def interval_text(lower: float | None, upper: float | None, unit: str = "") -> str:
+    """An allowed interval as text, e.g. ``"[-4, -3] deg"``; ``−∞``/``+∞`` for an open side."""
+    lo = "−∞" if lower is None else f"{lower:g}"
+    hi = "+∞" if upper is None else f"{upper:g}"
+    return f"[{lo}, {hi}] {unit}".rstrip()
+
+
+class Bounded:
+    """The text forms of a bounded expression, shared by a :class:`Constraint` and the
+    :class:`ConstraintCheck` of one design against it."""
+
+    expression: str
+    lower: float | None
+    upper: float | None
+    if TYPE_CHECKING:  # a field of the check, a property of the constraint
+        @property
+        def unit(self) -> str: ...
+
+    def describe(self) -> str:
+        """Human-readable form, e.g. ``"-4 <= Cs <= -3 deg"``."""
+        text = self.expression
+        if self.lower is not None:
+            text = f"{self.lower:g} <= {text}"
+        if self.upper is not None:
+            text = f"{text} <= {self.upper:g}"
+        return f"{text} {self.unit}"
+
+    @property
+    def bounds_text(self) -> str:
+        """The allowed interval, e.g. ``"[-4, -3] deg"`` (see :func:`interval_text`)."""
+        return interval_text(self.lower, self.upper, self.unit)
+
+
 @dataclass(frozen=True)
-class Constraint:
+class Constraint(Bounded):
     """Bounds on one response expression.
 
     Attributes
@@ -200,14 +236,48 @@ class Constraint:
         """Return a copy with other bounds (``scale`` kept only if it was given)."""
         return replace(self, lower=lower, upper=upper)
 
-    def describe(self) -> str:
-        """Human-readable form, e.g. ``"-4 <= Cs <= -3 deg"``."""
-        text = self.expression
-        if self.lower is not None:
-            text = f"{self.lower:g} <= {text}"
-        if self.upper is not None:
-            text = f"{text} <= {self.upper:g}"
-        return f"{text} {self.unit}"
+
+@dataclass(frozen=True)
+class ConstraintCheck(Bounded, Coded):
+    """One constraint evaluated on one design: the one shape of a constraint's outcome, from
+    :meth:`ConstraintSet.report` to ``summary.json`` (``constraints.chosen``/``baseline``),
+    the report and the design server.
+
+    Attributes
+    ----------
+    name, expression, lower, upper, unit
+        Those of the :class:`Constraint`.
+    value : float or None
+        The expression's value for the design, in ``unit``; None when the design has none
+        (it cannot assemble).
+    g : float or None
+        The largest normalised inequality (``<= 0`` is met); None without a value.
+    satisfied : bool
+        Met within ``tolerance`` (``margin >= -tolerance``); False without a value.
+    margin : float or None
+        Signed distance to the nearer bound in ``unit``: positive inside, negative outside.
+    tolerance : float or None
+        The constraint slack (:class:`Slack`) that decided ``satisfied``, in ``unit``.
+    extra : dict
+        Keys a stored row has beyond these (kept, not interpreted).
+    """
+
+    name: str
+    expression: str
+    value: float | None
+    lower: float | None
+    upper: float | None
+    unit: str
+    g: float | None
+    satisfied: bool
+    margin: float | None = None
+    tolerance: float | None = None
+    extra: dict[str, Any] = field(default_factory=dict, metadata=rest())
+
+    @property
+    def assessed(self) -> bool:
+        """Whether the design had a value to judge (False: it cannot assemble)."""
+        return self.value is not None
 
 
 @dataclass(frozen=True)
@@ -313,27 +383,23 @@ class ConstraintSet:
         return ConstraintSet((*self.constraints, constraint))
 
     def report(self, responses: Mapping[str, npt.ArrayLike],
-               tolerance: Slack = DEFAULT_SLACK) -> list[dict[str, object]]:
-        """One row per constraint for one design: name, expression, value, bounds, unit,
-        the largest normalised g, the signed margin (in the unit; negative = outside), the
-        tolerance, and whether it is met within the tolerance.
+               tolerance: Slack = DEFAULT_SLACK) -> tuple[ConstraintCheck, ...]:
+        """The :class:`ConstraintCheck` of one design against each constraint, in order.
 
         ``responses`` holds scalars or arrays of length 1.
         """
-        rows: list[dict[str, object]] = []
+        checks = []
         for c in self.constraints:
-            value = float(c.value(responses)[0])
             g = c.g(responses)[0]
-            worst = float(np.max(g)) if np.all(np.isfinite(g)) else math.nan
-            margin = float(c.margin(responses)[0])
+            margin = finite_or_none(c.margin(responses)[0])
             tol = tolerance.of(c.unit)
-            rows.append({
-                "name": c.name, "expression": c.expression, "value": value,
-                "lower": c.lower, "upper": c.upper, "unit": c.unit,
-                "g": worst, "margin": margin, "tolerance": tol,
-                "satisfied": bool(margin >= -tol),
-            })
-        return rows
+            checks.append(ConstraintCheck(
+                name=c.name, expression=c.expression,
+                value=finite_or_none(c.value(responses)[0]), lower=c.lower, upper=c.upper,
+                unit=c.unit, g=float(np.max(g)) if np.all(np.isfinite(g)) else None,
+                satisfied=margin is not None and margin >= -tol, margin=margin,
+                tolerance=tol))
+        return tuple(checks)
 
     def floor(self, expression: str) -> float | None:
         """The least value the constraints allow an expression, or None if unbounded.
@@ -536,5 +602,6 @@ def configured(base: ConstraintSet = DEFAULT_CONSTRAINTS, *,
 
 
 __all__ = ["DEFAULT_CONSTRAINTS", "DEFAULT_PROFILE", "DEFAULT_SLACK", "GUARD_CONSTRAINTS",
-           "PAPER_CONSTRAINTS", "PROFILES", "Constraint", "ConstraintSet", "Slack",
-           "configured", "parse_bounds", "parse_expression", "profile", "used_responses"]
+           "PAPER_CONSTRAINTS", "PROFILES", "Bounded", "Constraint", "ConstraintCheck",
+           "ConstraintSet", "Slack", "configured", "interval_text", "parse_bounds",
+           "parse_expression", "profile", "used_responses"]

@@ -36,6 +36,7 @@ from hardpoint.names import DESIGN_VARIABLES, RESPONSES
 from hardpoint.optim.constraints import (
     DEFAULT_CONSTRAINTS,
     DEFAULT_SLACK,
+    ConstraintCheck,
     ConstraintSet,
     Slack,
     parse_expression,
@@ -299,27 +300,29 @@ class OptimizationResult:
         """Exact responses of the chosen design."""
         return {k: float(v[self.chosen]) for k, v in self.responses.items()}
 
-    def constraint_report(self, index: int | None = None) -> list[dict[str, object]]:
-        """Constraint rows (see :meth:`ConstraintSet.report`) of design ``index``
+    def constraint_report(self, index: int | None = None) -> tuple[ConstraintCheck, ...]:
+        """The constraint checks (see :meth:`ConstraintSet.report`) of design ``index``
         (default: the chosen one)."""
         i = self.chosen if index is None else index
         return self.constraints.report({k: v[i:i + 1] for k, v in self.responses.items()},
                                        self.tolerance)
 
-    def baseline_constraint_report(self) -> list[dict[str, object]]:
-        """Constraint rows of the baseline design."""
+    def baseline_constraint_report(self) -> tuple[ConstraintCheck, ...]:
+        """The constraint checks of the baseline design."""
         return self.constraints.report({k: np.array([v]) for k, v in
                                         self.baseline_responses.items()}, self.tolerance)
 
     @property
     def worst_margin(self) -> tuple[str, float, str]:
         """The chosen design's constraint with the smallest signed margin: (name, margin,
-        unit); the margin is negative when the constraint is not met."""
-        rows = self.constraint_report()
-        if not rows:
+        unit); the margin is negative when the constraint is not met (-inf without a
+        value)."""
+        margins = [(-math.inf if c.margin is None else c.margin, c)
+                   for c in self.constraint_report()]
+        if not margins:
             return ("", math.inf, "")
-        row = min(rows, key=lambda r: float(r["margin"]))  # type: ignore[arg-type]
-        return (str(row["name"]), float(row["margin"]), str(row["unit"]))  # type: ignore[arg-type]
+        margin, check = min(margins, key=lambda m: m[0])
+        return (check.name, margin, check.unit)
 
     @property
     def on_bound(self) -> tuple[str, ...]:

@@ -9,17 +9,16 @@ existed, plus ``"kind"`` and ``"version"``.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, ClassVar, Literal
+from typing import ClassVar, Literal
 
 import numpy as np
 
 from hardpoint.change import CHANGE_DEFINITION, change_pct
-from hardpoint.io.codec import Coded, at, constant, inline, rest
-from hardpoint.io.documents import Document, Fields, finite_or_none
-from hardpoint.io.files import json_number
+from hardpoint.io.codec import Coded, at, constant, inline
+from hardpoint.io.documents import Document, finite_or_none
 from hardpoint.kinematics.sweep import Sweep
 from hardpoint.names import RESPONSE_UNITS, dv_number
-from hardpoint.optim.constraints import Constraint
+from hardpoint.optim.constraints import Constraint, ConstraintCheck
 from hardpoint.optim.feasibility import FeasibilityResult
 from hardpoint.optim.optimize import OptimizationResult
 from hardpoint.tyre.report import WearChange
@@ -72,30 +71,6 @@ class VariableChange(Coded):
     change_mm: float
     lower_mm: float
     upper_mm: float
-
-
-@dataclass(frozen=True)
-class ConstraintCheck(Coded):
-    """One constraint evaluated on one design (a row of
-    :meth:`hardpoint.optim.constraints.ConstraintSet.report`): ``margin`` is signed in
-    ``unit`` (negative = outside), ``tolerance`` the slack that decided ``satisfied``; keys
-    a row has beyond these are kept in ``extra``."""
-
-    name: str
-    expression: str
-    value: float | None
-    lower: float | None
-    upper: float | None
-    unit: str
-    g: float | None
-    satisfied: bool
-    margin: float | None = None
-    tolerance: float | None = None
-    extra: dict[str, Any] = field(default_factory=dict, metadata=rest())
-
-    @classmethod
-    def of(cls, row: dict[str, object]) -> ConstraintCheck:
-        return cls.from_fields(Fields(json_number(row), "constraint report"))
 
 
 @dataclass(frozen=True)
@@ -371,9 +346,8 @@ class OptimizationSummary(Document):
             responses_before={k: finite_or_none(v) for k, v in
                               result.baseline_responses.items()},
             responses_after={k: finite_or_none(v) for k, v in result.chosen_responses.items()},
-            constraints_chosen=tuple(ConstraintCheck.of(r) for r in result.constraint_report()),
-            constraints_baseline=tuple(ConstraintCheck.of(r)
-                                       for r in result.baseline_constraint_report()),
+            constraints_chosen=result.constraint_report(),
+            constraints_baseline=result.baseline_constraint_report(),
             constraint_definitions=tuple(k.describe() for k in result.constraints),
             chosen_variables=chosen_vars, wear=WearChange.of(wear),
             tyre_assumptions=tuple(tyre_assumptions), pareto_designs=len(result.X),

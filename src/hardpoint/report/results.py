@@ -22,6 +22,7 @@ from hardpoint.doe.sensitivity import Selection
 from hardpoint.drive.report import DriveReport
 from hardpoint.drive.wear_report import DriveWearReport
 from hardpoint.names import GUARD_RESPONSES
+from hardpoint.optim.constraints import ConstraintCheck
 from hardpoint.optim.robust_report import RobustComparison
 from hardpoint.optim.summary import OnBound, OptimizationSummary
 from hardpoint.values import by_value
@@ -34,51 +35,60 @@ def _num(v: Any) -> float | None:
     return None if v is None else float(v)
 
 
+def _margin_of(check: ConstraintCheck) -> float | None:
+    """The check's signed margin, or its distance inside the bounds for a stored row that
+    has none; None without a value."""
+    if check.margin is not None or check.value is None:
+        return check.margin
+    sides = [check.value - check.lower] if check.lower is not None else []
+    sides += [check.upper - check.value] if check.upper is not None else []
+    return min(sides) if sides else math.inf
+
+
 @dataclass(frozen=True)
 class ConstraintView:
-    """One constraint (or guard) of the chosen design, with the baseline's value, as the
-    report shows it (the document's row is :class:`hardpoint.optim.summary.ConstraintCheck`,
-    the evaluation's :meth:`hardpoint.optim.constraints.ConstraintSet.report`).
+    """One constraint (or guard) of the chosen design beside the baseline, as the report
+    shows it: the two :class:`hardpoint.optim.constraints.ConstraintCheck` of the study's
+    document, and whether it is an alignment constraint or a stroke-wide guard.
 
     ``margin`` is signed: the distance inside the allowed range (positive = satisfied, by
     how much; negative = violated, by how much), in the constraint's unit.
     """
 
-    name: str
-    expression: str
-    lower: float | None
-    upper: float | None
-    unit: str
-    value: float
-    satisfied: bool
-    baseline_value: float | None
-    baseline_satisfied: bool | None
+    chosen: ConstraintCheck
+    baseline: ConstraintCheck | None
     kind: str = "constraint"
-    given_margin: float | None = None
 
-    @staticmethod
-    def margin_of(value: float, lower: float | None, upper: float | None) -> float:
-        sides = [value - lower] if lower is not None else []
-        sides += [upper - value] if upper is not None else []
-        return min(sides) if sides else math.inf
+    @property
+    def name(self) -> str:
+        return self.chosen.name
+
+    @property
+    def unit(self) -> str:
+        return self.chosen.unit
+
+    @property
+    def value(self) -> float:
+        """The chosen design's value (NaN without one)."""
+        return math.nan if self.chosen.value is None else self.chosen.value
+
+    @property
+    def satisfied(self) -> bool:
+        return self.chosen.satisfied
 
     @property
     def margin(self) -> float:
-        if self.given_margin is not None:
-            return self.given_margin
-        return self.margin_of(self.value, self.lower, self.upper)
+        """The chosen design's signed margin (-inf without a value)."""
+        m = _margin_of(self.chosen)
+        return -math.inf if m is None else m
+
+    @property
+    def baseline_value(self) -> float | None:
+        return None if self.baseline is None else self.baseline.value
 
     @property
     def baseline_margin(self) -> float | None:
-        if self.baseline_value is None:
-            return None
-        return self.margin_of(self.baseline_value, self.lower, self.upper)
-
-    @property
-    def bounds_text(self) -> str:
-        lo = "−∞" if self.lower is None else f"{self.lower:g}"
-        hi = "+∞" if self.upper is None else f"{self.upper:g}"
-        return f"[{lo}, {hi}] {self.unit}".rstrip()
+        return None if self.baseline is None else _margin_of(self.baseline)
 
 
 @dataclass(frozen=True)
@@ -181,15 +191,9 @@ class Optimization:
         """The view of one ``summary.json`` document (:class:`OptimizationSummary`)."""
         rows = []
         for chosen, base in zip(doc.constraints_chosen, doc.constraints_baseline, strict=True):
-            rows.append(ConstraintView(
-                name=chosen.name, expression=chosen.expression, lower=chosen.lower,
-                upper=chosen.upper, unit=chosen.unit,
-                value=math.nan if chosen.value is None else chosen.value,
-                satisfied=chosen.satisfied, baseline_value=base.value,
-                baseline_satisfied=base.satisfied,
-                kind="guard" if chosen.expression.replace(" ", "") in GUARD_RESPONSES
-                else "constraint",
-                given_margin=chosen.margin))
+            kind = ("guard" if chosen.expression.replace(" ", "") in GUARD_RESPONSES
+                    else "constraint")
+            rows.append(ConstraintView(chosen, base, kind))
         variables = tuple(VariableView(name, v.dv, v.baseline_mm, v.chosen_mm, v.lower_mm,
                                          v.upper_mm) for name, v in doc.chosen_variables.items())
         search = doc.search

@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from hardpoint.names import POINTS, RESPONSE_DESCRIPTIONS
 from hardpoint.optim.build_ready_report import NEAR_BOX_MM, BuildReadySummary, tightening_text
+from hardpoint.optim.constraints import interval_text
 from hardpoint.optim.robust_report import (
     NOMINAL_OPTIMUM,
     ROBUST_OPTIMUM,
@@ -23,13 +24,8 @@ from hardpoint.optim.robust_report import (
 from hardpoint.plotting import draw_and_save
 from hardpoint.report import html as report
 from hardpoint.report import interactive
-from hardpoint.report.results import (
-    ConstraintView,
-)
 from hardpoint.report.sections_common import GUARD_DESCRIPTIONS, _g
 
-if TYPE_CHECKING:
-    pass
 
 # ------------------------------------------------------------------------- build-ready
 def build_ready_next_step(doc: BuildReadySummary) -> tuple[str, str]:
@@ -224,10 +220,8 @@ def _robust_detail_tables(doc: RobustComparison, pair: tuple[BuiltDesign, BuiltD
     c_rows, c_css = [], []
     for c in doc.constraints:
         shares = [d.per_constraint.get(c.name) for d in designs]
-        c_rows.append([c.name, c.expression, ConstraintView(
-            c.name, c.expression, c.lower, c.upper, "", math.nan, True, None, None
-        ).bounds_text.strip(), *(_g(None if v is None else 100 * v, ".1f") + " %"
-                                 for v in shares)])
+        c_rows.append([c.name, c.expression, interval_text(c.lower, c.upper),
+                       *(_g(None if v is None else 100 * v, ".1f") + " %" for v in shares)])
         c_css.append("warn" if any(v is not None and v < 1.0 for v in shares) else "")
     constraints = report.Table("Share of the built corners meeting each constraint on its own",
                                ["constraint", "expression", "allowed", *labels], c_rows,

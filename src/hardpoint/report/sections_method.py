@@ -19,7 +19,7 @@ from hardpoint.kinematics.oracle import agreement
 from hardpoint.kinematics.outline import pose_outlines
 from hardpoint.kinematics.sweep import sweep
 from hardpoint.names import POINTS, dv_number
-from hardpoint.optim.constraints import parse_expression
+from hardpoint.optim.constraints import Constraint
 from hardpoint.plotting import background, draw_and_save
 from hardpoint.report import html as report
 from hardpoint.report import interactive
@@ -166,15 +166,11 @@ def geometry(results: StudyResults, png_dir: Path, step_mm: float) -> report.Sec
 def _pareto_margins(pareto: pd.DataFrame, opt: Optimization) -> pd.DataFrame:
     cols = {}
     for c in opt.constraints:
-        if c.kind != "constraint":
+        limit = Constraint(c.name, c.chosen.expression, c.chosen.lower, c.chosen.upper)
+        if c.kind != "constraint" or not all(r in pareto.columns for r in limit.terms):
             continue
-        terms = parse_expression(c.expression)
-        if not all(r in pareto.columns for r in terms):
-            continue
-        value = np.zeros(len(pareto))
-        for r, k in terms.items():
-            value = value + k * pareto[r].to_numpy(dtype=float)
-        cols[f"{c.name} margin"] = [c.margin_of(float(v), c.lower, c.upper) for v in value]
+        cols[f"{c.name} margin"] = limit.margin(
+            {r: pareto[r].to_numpy(dtype=float) for r in limit.terms})
     return pd.DataFrame(cols)
 
 
@@ -288,8 +284,9 @@ def sensitivity(sens: SensitivityView, png_dir: Path) -> report.Section:
 
 # ---------------------------------------------------------------------------------- fit
 def fit(fit_result: FitResult, opt: Optimization, folder: Path) -> report.Section:
-    bands = {c.expression.replace(" ", ""): (c.upper - c.lower) for c in opt.constraints
-             if c.lower is not None and c.upper is not None}
+    bands = {c.chosen.expression.replace(" ", ""): c.chosen.upper - c.chosen.lower
+             for c in opt.constraints
+             if c.chosen.lower is not None and c.chosen.upper is not None}
     rows, css, warnings = [], [], []
     for r in fit_result.responses:
         width = bands.get(r.response)

@@ -199,7 +199,7 @@ def summary(results: StudyResults, verdict: tuple[str, str]) -> report.Section:
     if worst is not None:
         met = ("met" if worst.margin >= 0.0 else "met within the tolerance") \
             if worst.satisfied else "NOT met"
-        meaning = RESPONSE_DESCRIPTIONS.get(worst.name, worst.expression)
+        meaning = RESPONSE_DESCRIPTIONS.get(worst.name, worst.chosen.expression)
         items.append(("worst constraint margin", f"{worst.name} {worst.margin:+.4f} "
                       f"{worst.unit}, {met} ({meaning})", "good" if worst.satisfied else "bad"))
     if br is not None:
@@ -238,8 +238,8 @@ def summary(results: StudyResults, verdict: tuple[str, str]) -> report.Section:
 
 # ------------------------------------------------------------------------------- curves
 def _constraint_dicts(opt: Optimization) -> list[dict[str, object]]:
-    return [{"expression": c.expression, "lower": c.lower, "upper": c.upper, "unit": c.unit,
-             "kind": c.kind} for c in opt.constraints]
+    return [{"expression": c.chosen.expression, "lower": c.chosen.lower,
+             "upper": c.chosen.upper, "unit": c.unit, "kind": c.kind} for c in opt.constraints]
 
 
 def curves(results: StudyResults, png_dir: Path) -> report.Section:
@@ -303,7 +303,7 @@ def constraint_table(opt: Optimization, caption: str) -> report.Table:
     rows, css = [], []
     for c in opt.constraints:
         bm = c.baseline_margin
-        rows.append([c.name, c.kind, c.bounds_text,
+        rows.append([c.name, c.kind, c.chosen.bounds_text,
                      "–" if c.baseline_value is None else f"{c.baseline_value:.6f}",
                      "–" if bm is None else f"{bm:+.6f}", f"{c.value:.6f}", f"{c.margin:+.6f}",
                      ("yes" if c.margin >= 0.0 else "yes, within the tolerance")

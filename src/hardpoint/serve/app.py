@@ -77,8 +77,8 @@ def _fmt(value: float) -> str:
     return f"{value:.10g}"
 
 
-def _num(value: float, digits: int = 4, unit: str = "") -> str:
-    if not math.isfinite(value):
+def _num(value: float | None, digits: int = 4, unit: str = "") -> str:
+    if value is None or not math.isfinite(value):
         return "—"
     return f"{value:.{digits}f}{(' ' + unit) if unit else ''}"
 
@@ -180,15 +180,16 @@ def _constraint_table(ev: Evaluation) -> html.Table:
     rows = [html.Tr([html.Th(h) for h in ("constraint", "bound", "baseline", "current",
                                            "margin", "status")])]
     for base, cur in zip(*ev.constraints, strict=True):
-        status = ("cannot assemble" if cur.satisfied is None
+        status = ("cannot assemble" if not cur.assessed
                   else "pass" if cur.satisfied else "fail")
         rows.append(html.Tr([
-            html.Td(cur.name), html.Td(cur.description),
+            html.Td(cur.name), html.Td(cur.describe()),
             html.Td(_num(base.value, 4, cur.unit), className="num"),
             html.Td(_num(cur.value, 4, cur.unit), className="num"),
             html.Td(_num(cur.margin, 4, cur.unit), className="num"),
             html.Td(status, className=f"status-{status.split()[0]}"),
-        ], id=f"constraint-{cur.name}", **_data(status=status, value=repr(cur.value))))
+        ], id=f"constraint-{cur.name}",
+            **_data(status=status, value=repr(math.nan if cur.value is None else cur.value))))
     return html.Table(rows, className="results")
 
 

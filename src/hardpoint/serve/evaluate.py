@@ -25,7 +25,7 @@ from hardpoint.io.corner_file import check_points
 from hardpoint.kinematics.responses import baseline_kpi_deg, responses
 from hardpoint.kinematics.sweep import METRICS, Sweep, sweep_batch
 from hardpoint.names import RESPONSES
-from hardpoint.optim.constraints import DEFAULT_CONSTRAINTS, ConstraintSet
+from hardpoint.optim.constraints import DEFAULT_CONSTRAINTS, ConstraintCheck, ConstraintSet
 from hardpoint.tyre.model import TyreModel
 from hardpoint.tyre.wear import SweepWear, wear_of_sweep
 
@@ -48,23 +48,6 @@ KINEMATIC_RESPONSES: tuple[str, ...] = tuple(n for n in RESPONSES if n not in WE
 
 
 @dataclass(frozen=True)
-class ConstraintRow:
-    """One constraint for one design.
-
-    ``margin`` is the signed distance to the nearer bound in the constraint's unit: positive
-    inside the band, negative outside; NaN when the design has no value. ``satisfied`` is
-    None for a design that cannot assemble.
-    """
-
-    name: str
-    description: str
-    unit: str
-    value: float
-    margin: float
-    satisfied: bool | None
-
-
-@dataclass(frozen=True)
 class Evaluation:
     """Baseline and current design side by side.
 
@@ -77,8 +60,9 @@ class Evaluation:
         Where and why the current design cannot assemble (None if it can).
     responses : dict of str to (float, float)
         Each response for (baseline, current), NaN where there is none.
-    constraints : tuple of tuple of ConstraintRow
-        Rows of (baseline, current).
+    constraints : tuple of tuple of ConstraintCheck
+        Each constraint's check of (baseline, current); ``value`` is None for a design
+        that cannot assemble.
     wear : tuple of (SweepWear or None)
         Wear along the stroke of (baseline, current); None for a design that cannot assemble.
     tyre : TyreModel
@@ -88,7 +72,7 @@ class Evaluation:
     sweeps: tuple[Sweep, Sweep]
     failure: str | None
     responses: dict[str, tuple[float, float]]
-    constraints: tuple[tuple[ConstraintRow, ...], tuple[ConstraintRow, ...]]
+    constraints: tuple[tuple[ConstraintCheck, ...], tuple[ConstraintCheck, ...]]
     wear: tuple[SweepWear | None, SweepWear | None]
     tyre: TyreModel = field(repr=False)
 
@@ -104,20 +88,6 @@ def _single(batch: Sweep, d: int) -> Sweep:
                  failure=(batch.failure[d],), residual_mm=batch.residual_mm[d],
                  travel_residual_mm=batch.travel_residual_mm[d], poses=batch.poses,
                  **{name: getattr(batch, name)[d] for name in METRICS})
-
-
-def constraint_rows(constraints: ConstraintSet, responses: dict[str, float]
-                    ) -> tuple[ConstraintRow, ...]:
-    """Status and margin of every constraint for one design's responses
-    (:meth:`hardpoint.optim.constraints.ConstraintSet.report`: met within its tolerance)."""
-    report = constraints.report({k: np.array([v]) for k, v in responses.items()})
-    rows = []
-    for c, r in zip(constraints, report, strict=True):
-        value, margin = float(r["value"]), float(r["margin"])  # type: ignore[arg-type]
-        ok = bool(r["satisfied"]) if math.isfinite(value) else None
-        rows.append(ConstraintRow(c.name, c.describe(), c.unit, value,
-                                  margin if math.isfinite(value) else math.nan, ok))
-    return tuple(rows)
 
 
 @functools.lru_cache(maxsize=8)
@@ -149,7 +119,7 @@ class Evaluator:
         batch = sweep_batch(baseline, None, travel_mm, derivatives=True)
         self.scrub_mm = batch.scrub_radius_mm[0]
         self.sweep, self.failure, self.responses, self.wear = self._rate(batch, LABELS[0])
-        self.rows = constraint_rows(constraints, self.responses)
+        self.checks = constraints.report({k: np.array([v]) for k, v in self.responses.items()})
 
     def _rate(self, batch: Sweep, label: str) -> tuple[Sweep, str | None, dict[str, float],
                                                       SweepWear | None]:
@@ -185,11 +155,11 @@ class Evaluator:
         else:
             batch = sweep_batch(self.baseline, current[None], self.travel_mm, derivatives=True)
             sw, failure, values, wear = self._rate(batch, LABELS[1])
-        rows = constraint_rows(self.constraints, values)
+        checks = self.constraints.report({k: np.array([v]) for k, v in values.items()})
         return Evaluation(
             sweeps=(self.sweep, sw), failure=failure,
             responses={k: (v, values[k]) for k, v in self.responses.items()},
-            constraints=(self.rows, rows), wear=(self.wear, wear), tyre=self.tyre)
+            constraints=(self.checks, checks), wear=(self.wear, wear), tyre=self.tyre)
 
 
 def evaluate(baseline: Corner, points: npt.ArrayLike, *,
@@ -200,5 +170,5 @@ def evaluate(baseline: Corner, points: npt.ArrayLike, *,
     return Evaluator(baseline, travel_mm=travel_mm, constraints=constraints)(points)
 
 
-__all__ = ["CURVE_METRICS", "ConstraintRow", "Evaluation", "Evaluator", "constraint_rows",
+__all__ = ["CURVE_METRICS", "Evaluation", "Evaluator",
            "evaluate"]
