@@ -15,6 +15,7 @@ if TYPE_CHECKING:
     import numpy as np
 
     from hardpoint.corner import Corner
+    from hardpoint.optim.constraints import ConstraintSet
     from hardpoint.pipeline.options import SpaceOptions
     from hardpoint.travel import Travel
 
@@ -115,6 +116,53 @@ def add_travel_arg(parser: argparse.ArgumentParser) -> None:
     """Add ``--travel MIN:MAX:N`` (mm, mm, count)."""
     parser.add_argument("--travel", metavar="MIN:MAX:N", default=DEFAULT_TRAVEL,
                         help=f"wheel travel in mm, jounce positive (default {DEFAULT_TRAVEL})")
+
+
+def add_seed_arg(parser: argparse.ArgumentParser, what: str = "random seed") -> None:
+    """Add ``--seed N`` (default :data:`hardpoint.defaults.SEED`)."""
+    from hardpoint.defaults import SEED
+
+    parser.add_argument("--seed", type=int, default=SEED, help=f"{what} (default {SEED})")
+
+
+def add_threshold_arg(parser: argparse.ArgumentParser, when: str = "") -> None:
+    """Add ``--threshold PCT``, the sensitivity share that selects a variable; ``when`` says
+    when it applies in this command (e.g. ``"when no --selection is given"``)."""
+    from hardpoint.defaults import THRESHOLD_PCT
+
+    parser.add_argument("--threshold", type=float, default=THRESHOLD_PCT, metavar="PCT",
+                        help=f"selection threshold{' ' + when if when else ''}, %% "
+                             f"(default {THRESHOLD_PCT:g})")
+
+
+def add_batch_args(parser: argparse.ArgumentParser, out_default: str) -> None:
+    """Add what every command that solves a batch of designs takes: ``--travel``, the
+    executor (``--workers``/``--scheduler``) and ``--out DIR`` (with ``--force``)."""
+    from hardpoint.cli.executor_args import add_executor_args
+
+    add_travel_arg(parser)
+    add_executor_args(parser)
+    add_out_arg(parser, out_default)
+
+
+def add_constraint_args(parser: argparse.ArgumentParser, *, change: str, remove: str) -> None:
+    """Add ``--constraint NAME=LO:HI`` and ``--no-constraint NAME`` (both repeatable);
+    ``change`` and ``remove`` say what each does in this command (their help)."""
+    parser.add_argument("--constraint", action="append", default=[], metavar="NAME=LO:HI",
+                        help=f"{change} (either side may be empty; repeatable)")
+    parser.add_argument("--no-constraint", action="append", default=[], metavar="NAME",
+                        help=f"{remove} (repeatable)")
+
+
+def constraints_from_args(args: argparse.Namespace,
+                          base: ConstraintSet | None = None) -> ConstraintSet:
+    """``base`` (default: the SPEC constraints) with ``--constraint``/``--no-constraint``
+    applied."""
+    from hardpoint.optim.constraints import DEFAULT_CONSTRAINTS, configured, parse_bounds
+
+    return configured(DEFAULT_CONSTRAINTS if base is None else base,
+                      bounds=[parse_bounds(item) for item in args.constraint],
+                      remove=args.no_constraint)
 
 
 def _min_max_n(spec: str, option: str, unit: str, example: str) -> tuple[float, float, int]:

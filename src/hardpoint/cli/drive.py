@@ -10,7 +10,7 @@ from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING
 
 from hardpoint.change import change_text
-from hardpoint.cli.common import add_corner_args, add_out_arg
+from hardpoint.cli.common import add_corner_args, add_out_arg, add_seed_arg
 from hardpoint.cli.executor_args import add_executor_args
 from hardpoint.defaults import (
     CAMBER_MODE,
@@ -18,7 +18,6 @@ from hardpoint.defaults import (
     DRIVE_DISTANCE_KM,
     DRIVE_SPEED_KMH,
     DRIVE_TERRAIN_PRESET,
-    SEED,
 )
 from hardpoint.io.study_file import DRIVE_TERRAIN_PRESETS
 from hardpoint.names import PRESETS
@@ -69,7 +68,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                    help=f"forward speed, km/h (default {DRIVE_SPEED_KMH:g})")
     p.add_argument("--distance-km", type=float, default=DRIVE_DISTANCE_KM, metavar="D",
                    help=f"distance driven, km (default {DRIVE_DISTANCE_KM:g})")
-    p.add_argument("--seed", type=int, default=SEED, help=f"terrain seed (default {SEED})")
+    add_seed_arg(p, "terrain seed")
     p.add_argument("--compare", metavar="OTHER",
                    help=f"a second corner (file or preset: {', '.join(PRESETS)}) driven over "
                         "the same terrain")

@@ -15,9 +15,15 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from hardpoint.cli.common import add_corner_args, add_out_arg, add_space_args, add_travel_arg
-from hardpoint.cli.executor_args import add_executor_args, executor_from_args
-from hardpoint.defaults import MIN_SAMPLES_PER_TERM, SEED, THRESHOLD_PCT
+from hardpoint.cli.common import (
+    add_batch_args,
+    add_corner_args,
+    add_seed_arg,
+    add_space_args,
+    add_threshold_arg,
+)
+from hardpoint.cli.executor_args import executor_from_args
+from hardpoint.defaults import MIN_SAMPLES_PER_TERM
 
 if TYPE_CHECKING:
     from hardpoint.pipeline.fit import FitRun
@@ -36,19 +42,15 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                    help="selection.json of 'hardpoint sensitivity' (default: run the DOE "
                         "sensitivity now and select)")
     add_space_args(p)
-    p.add_argument("--threshold", type=float, default=THRESHOLD_PCT, metavar="PCT",
-                   help="selection threshold when no --selection is given, %% "
-                        f"(default {THRESHOLD_PCT:g})")
+    add_threshold_arg(p, "when no --selection is given")
     p.add_argument("--squares", action="store_true", help="include pure squares x_i^2")
     p.add_argument("--samples-per-term", type=float, default=MIN_SAMPLES_PER_TERM,
                    metavar="S", help=f"training samples per term, >= {MIN_SAMPLES_PER_TERM} "
                                      f"(default {MIN_SAMPLES_PER_TERM})")
     p.add_argument("--test", type=int, default=None, metavar="N",
                    help="held-out samples (default a quarter of the training sample, >= 10)")
-    p.add_argument("--seed", type=int, default=SEED, help=f"random seed (default {SEED})")
-    add_travel_arg(p)
-    add_executor_args(p)
-    add_out_arg(p, "out/fit")
+    add_seed_arg(p)
+    add_batch_args(p, "out/fit")
     p.set_defaults(func=run)
 
 

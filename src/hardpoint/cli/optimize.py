@@ -24,7 +24,16 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from hardpoint.change import pct_text
-from hardpoint.cli.common import add_corner_args, add_force_arg, add_space_args, add_travel_arg
+from hardpoint.cli.common import (
+    add_constraint_args,
+    add_corner_args,
+    add_force_arg,
+    add_seed_arg,
+    add_space_args,
+    add_threshold_arg,
+    add_travel_arg,
+    constraints_from_args,
+)
 from hardpoint.cli.robust_args import add_robust_args, robust_lines, robust_settings_from_args
 from hardpoint.defaults import (
     ALIGNMENTS,
@@ -41,8 +50,6 @@ from hardpoint.defaults import (
     OPTIMIZATION_MODES,
     POPULATION,
     RESTARTS,
-    SEED,
-    THRESHOLD_PCT,
     TOLERANCE_DEG,
     TOLERANCE_MM,
     WEIGHTS,
@@ -91,9 +98,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                         "selection run here)")
     p.add_argument("--selection", type=Path, metavar="FILE",
                    help="selection.json of 'hardpoint sensitivity' (for --variables selected)")
-    p.add_argument("--threshold", type=float, default=THRESHOLD_PCT, metavar="PCT",
-                   help="selection threshold when the DOE selection is run here, %% "
-                        f"(default {THRESHOLD_PCT:g})")
+    add_threshold_arg(p, "when the DOE selection is run here")
     add_space_args(p)
     p.add_argument("--surrogate", type=Path, metavar="FILE",
                    help="surfaces.json of 'hardpoint fit' (surrogate mode; default: fit the "
@@ -104,12 +109,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                         "wheel recession over the whole stroke; default) or relative+guards "
                         "(for another corner: camber, half-track and caster windows around "
                         "this corner's own values, with the same guards)")
-    p.add_argument("--constraint", action="append", default=[], metavar="NAME=LO:HI",
-                   help="change a constraint's bounds, e.g. Cs=-4.5:-3 or Tx-Ts=0: (either "
-                        "side may be empty; NAME=: removes it; a new response expression adds "
-                        "one); repeatable")
-    p.add_argument("--no-constraint", action="append", default=[], metavar="NAME",
-                   help=f"remove a constraint ({', '.join(CONSTRAINTS)}); repeatable")
+    add_constraint_args(p, change="change a constraint's bounds, e.g. Cs=-4.5:-3 or Tx-Ts=0: "
+                        "(NAME=: removes it; a new response expression adds one)",
+                        remove=f"remove a constraint ({', '.join(CONSTRAINTS)})")
     p.add_argument("--objectives", default=",".join(OBJECTIVES), metavar="F1,F2,...",
                    help="objectives to minimise, response expressions separated by commas, "
                         "e.g. W (the wear work) or Cx-Cs,Tx-Ts,W "
@@ -139,7 +141,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                    help=f"population size (default {POPULATION})")
     p.add_argument("--generations", "--gen", type=int, default=GENERATIONS, metavar="N",
                    help=f"generations (default {GENERATIONS})")
-    p.add_argument("--seed", type=int, default=SEED, help=f"random seed (default {SEED})")
+    add_seed_arg(p)
     p.add_argument("--restarts", type=int, default=RESTARTS, metavar="N",
                    help="independent NSGA-II runs (seeds SEED, SEED+1, ...) whose fronts are "
                         f"merged (default {RESTARTS})")
@@ -227,7 +229,7 @@ def generation_status(record: GenerationRecord) -> str:
 def run(args: argparse.Namespace) -> int:
     from hardpoint.cli.common import corner_from_args, space_from_args, travel_from_args
     from hardpoint.optim.build_ready import BuildReadySettings
-    from hardpoint.optim.constraints import Slack, configured, parse_bounds, profile
+    from hardpoint.optim.constraints import Slack, profile
     from hardpoint.pipeline import OptimizeOptions, run_optimize
 
     corner = corner_from_args(args)
@@ -236,9 +238,7 @@ def run(args: argparse.Namespace) -> int:
         from hardpoint.optim.constraints import baseline_values
 
         baseline = baseline_values(corner, travel_from_args(args).samples_mm())
-    constraints = configured(profile(args.profile, baseline=baseline),
-                             bounds=[parse_bounds(item) for item in args.constraint],
-                             remove=args.no_constraint)
+    constraints = constraints_from_args(args, profile(args.profile, baseline=baseline))
     if baseline is None and not (args.preset or "").lower().startswith("lunar-rover"):
         from hardpoint.io.study_file import foreign_windows_note, kept_paper_windows
 

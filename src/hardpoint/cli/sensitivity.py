@@ -12,9 +12,15 @@ import argparse
 import time
 from typing import TYPE_CHECKING
 
-from hardpoint.cli.common import add_corner_args, add_out_arg, add_space_args, add_travel_arg
-from hardpoint.cli.executor_args import add_executor_args, executor_from_args
-from hardpoint.defaults import SEED, SELECTION_RESPONSES, SENSITIVITY_METHODS, THRESHOLD_PCT
+from hardpoint.cli.common import (
+    add_batch_args,
+    add_corner_args,
+    add_seed_arg,
+    add_space_args,
+    add_threshold_arg,
+)
+from hardpoint.cli.executor_args import executor_from_args
+from hardpoint.defaults import SELECTION_RESPONSES, SENSITIVITY_METHODS
 
 if TYPE_CHECKING:
     from hardpoint.pipeline.options import SensitivityOptions
@@ -40,16 +46,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     p.add_argument("--samples", type=int, default=None, metavar="N",
                    help="morris: trajectories (default 20); sobol: base sample, a power of "
                         "two (default 256); not used by doe")
-    p.add_argument("--seed", type=int, default=SEED, help=f"random seed (default {SEED})")
-    p.add_argument("--threshold", type=float, default=THRESHOLD_PCT, metavar="PCT",
-                   help=f"selection threshold, %% (default {THRESHOLD_PCT:g})")
+    add_seed_arg(p)
+    add_threshold_arg(p)
     p.add_argument("--by", default=None, metavar="R1,R2,...",
                    help="responses whose shares select a variable (default: those of the "
                         "default objectives and constraints; the source study used "
                         f"{','.join(SELECTION_RESPONSES)})")
-    add_travel_arg(p)
-    add_executor_args(p)
-    add_out_arg(p, "out/sensitivity")
+    add_batch_args(p, "out/sensitivity")
     p.set_defaults(func=run)
 
 

@@ -6,9 +6,14 @@ import argparse
 import socket
 import sys
 
-from hardpoint.cli.common import add_corner_args, corner_from_args
+from hardpoint.cli.common import (
+    add_constraint_args,
+    add_corner_args,
+    constraints_from_args,
+    corner_from_args,
+)
 from hardpoint.errors import InputError
-from hardpoint.optim.constraints import DEFAULT_CONSTRAINTS, configured, parse_bounds
+from hardpoint.optim.constraints import DEFAULT_CONSTRAINTS
 from hardpoint.serve.limits import is_loopback_host
 
 
@@ -26,13 +31,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     p.add_argument("--range-mm", type=float, default=20.0, metavar="MM",
                    help="how far an entry may move a coordinate from its baseline, mm "
                         "(default 20)")
-    p.add_argument("--constraint", action="append", default=[], metavar="NAME=LO:HI",
-                   help="change or add a constraint shown with pass/fail and margin, e.g. "
-                        "Cs=-4.5:-3 or a guard such as trail_min_mm=0: (either side may be "
-                        "empty; repeatable)")
-    p.add_argument("--no-constraint", action="append", default=[], metavar="NAME",
-                   help=f"leave out a constraint ({', '.join(DEFAULT_CONSTRAINTS.names)}); "
-                        "repeatable")
+    add_constraint_args(p, change="change or add a constraint shown with pass/fail and "
+                        "margin, e.g. Cs=-4.5:-3 or a guard such as trail_min_mm=0:",
+                        remove="leave out a constraint "
+                        f"({', '.join(DEFAULT_CONSTRAINTS.names)})")
     p.set_defaults(func=run)
 
 
@@ -45,9 +47,7 @@ def run(args: argparse.Namespace) -> int:
     if not is_loopback_host(args.host):
         print(f"hardpoint serve: warning: listening on {args.host}: anyone who can reach "
               "this machine on that network can use the page", file=sys.stderr)
-    constraints = configured(DEFAULT_CONSTRAINTS,
-                             bounds=[parse_bounds(item) for item in args.constraint],
-                             remove=args.no_constraint)
+    constraints = constraints_from_args(args)
     _check_can_listen(args.host, args.port)
     from hardpoint.serve.app import create_app  # Dash is imported only to serve
     from hardpoint.serve.app import run as serve_forever

@@ -26,16 +26,17 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from hardpoint.cli.common import (
+    add_batch_args,
+    add_constraint_args,
     add_corner_args,
-    add_out_arg,
-    add_travel_arg,
+    add_seed_arg,
+    constraints_from_args,
     corner_from_args,
     parse_travel,
 )
-from hardpoint.cli.executor_args import add_executor_args, executor_from_args
+from hardpoint.cli.executor_args import executor_from_args
 from hardpoint.defaults import (
     MANUFACTURING_TOLERANCE_MM,
-    SEED,
     TOLERANCE_METHOD,
     TOLERANCE_METHODS,
     TOLERANCE_SAMPLER,
@@ -49,7 +50,6 @@ if TYPE_CHECKING:  # the numerical libraries load when the command runs, not for
 
     from hardpoint.corner import Corner, Tolerances
     from hardpoint.doe.tolerance import ToleranceResult
-    from hardpoint.optim.constraints import ConstraintSet
 
 OUTPUTS = ("tolerance.csv", "tolerance.json", "bands.png", "histograms.png",
            "contributions.png")
@@ -68,7 +68,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     p.add_argument("--samples", type=int, default=TOLERANCE_SAMPLES, metavar="N",
                    help=f"samples (default {TOLERANCE_SAMPLES}); with --method sobol the "
                         "Saltelli base sample, a power of two (N (d + 2) runs)")
-    p.add_argument("--seed", type=int, default=SEED, help=f"random seed (default {SEED})")
+    add_seed_arg(p)
     p.add_argument("--sampler", choices=TOLERANCE_SAMPLERS, default=TOLERANCE_SAMPLER,
                    help="unit-cube design: scrambled Sobol (default) or Latin hypercube")
     p.add_argument("--method", choices=TOLERANCE_METHODS, default=TOLERANCE_METHOD,
@@ -86,23 +86,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     p.add_argument("--tolerance-mm", type=float, default=None, metavar="MM",
                    help="uniform ±MM on every coordinate, instead of the file's [tolerances] "
                         f"(default when the file has none: {MANUFACTURING_TOLERANCE_MM:g})")
-    p.add_argument("--constraint", action="append", default=[], metavar="NAME=LO:HI",
-                   help="change or add a constraint of the yield, e.g. Tx=1:2 (repeatable)")
-    p.add_argument("--no-constraint", action="append", default=[], metavar="NAME",
-                   help="leave a constraint out of the yield (repeatable)")
-    add_travel_arg(p)
-    add_executor_args(p)
-    add_out_arg(p, "out/tolerance")
+    add_constraint_args(p, change="change or add a constraint of the yield, e.g. Tx=1:2",
+                        remove="leave a constraint out of the yield")
+    add_batch_args(p, "out/tolerance")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
-
-
-def constraints_from_args(args: argparse.Namespace) -> ConstraintSet:
-    """The SPEC constraints with ``--constraint``/``--no-constraint`` applied."""
-    from hardpoint.optim.constraints import DEFAULT_CONSTRAINTS, configured, parse_bounds
-
-    bounds = [parse_bounds(item) for item in args.constraint]
-    return configured(DEFAULT_CONSTRAINTS, bounds=bounds, remove=args.no_constraint)
 
 
 def _reference(args: argparse.Namespace, corner: Corner) -> tuple[Corner, str]:
