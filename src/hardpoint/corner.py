@@ -24,11 +24,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.defaults import Side
 from hardpoint.names import AXES, POINT_INDEX, POINTS, variable_index
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)

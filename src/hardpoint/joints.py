@@ -20,9 +20,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
 
 CHASSIS_PIVOTS: tuple[str, ...] = ("lca_front", "lca_rear", "uca_front", "uca_rear")
 """Pivots of the arms on the chassis: bushings with a full 6x6 stiffness."""

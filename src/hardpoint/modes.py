@@ -13,7 +13,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-FloatArray = npt.NDArray[np.float64]
+from hardpoint.arrays import FloatArray
 
 
 def two_mass_frequencies_hz(wheel_rate_n_per_m: npt.ArrayLike, tyre_n_per_m: float,

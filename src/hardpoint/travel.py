@@ -24,9 +24,8 @@ import numpy as np
 import numpy.typing as npt
 
 from hardpoint import defaults as d
+from hardpoint.arrays import FloatArray
 from hardpoint.errors import InputError
-
-FloatArray = npt.NDArray[np.float64]
 
 MAX_TRAVEL_POINTS = 100_001
 """Most travel samples of one stroke: 0.0025 mm steps over ±120 mm; more only costs time

@@ -42,6 +42,7 @@ from hardpoint.analyses.common import (
     require_vehicle,
     solve_corner,
 )
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError, KinematicsError
 from hardpoint.kinematics.sweep import DEFAULT_TRAVEL_MM
@@ -51,7 +52,6 @@ from hardpoint.values import by_value
 if TYPE_CHECKING:
     import pandas as pd
 
-FloatArray = npt.NDArray[np.float64]
 
 ANTI_NAMES: dict[str, dict[str, str]] = {
     "front": {"braking": "anti_dive", "drive": "anti_lift"},

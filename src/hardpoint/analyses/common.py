@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError
 from hardpoint.kinematics.solver import (
@@ -30,8 +31,6 @@ from hardpoint.kinematics.solver import (
 from hardpoint.names import POINT_INDEX
 from hardpoint.travel import travel_grid
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
 
 VELOCITY_STEP_MM = 0.01
 """Half-step in wheel travel of the central differences behind every velocity, mm."""

@@ -19,9 +19,9 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
-import numpy.typing as npt
 
 from hardpoint.analyses import compliance_model as cm
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError, KinematicsError
 from hardpoint.io.codec import Coded
@@ -33,7 +33,6 @@ from hardpoint.values import by_value
 if TYPE_CHECKING:
     import pandas as pd
 
-FloatArray = npt.NDArray[np.float64]
 
 COMPLIANCE_KIND = "hardpoint.compliance"
 

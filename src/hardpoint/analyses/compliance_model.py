@@ -34,13 +34,13 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError, KinematicsError
 from hardpoint.joints import ARM_PIVOTS, JOINT_DESCRIPTIONS, JointSet
 from hardpoint.kinematics.solver import solve
 from hardpoint.values import by_value
 
-FloatArray = npt.NDArray[np.float64]
 Num = npt.NDArray[Any]
 """A real or complex (complex-step) array."""
 

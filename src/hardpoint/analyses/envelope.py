@@ -19,6 +19,7 @@ from hardpoint.analyses.rates import rates
 from hardpoint.analyses.rates_report import RatesReport
 from hardpoint.analyses.spring_sizing import SizedSpring, SpringSizing, size_spring
 from hardpoint.analyses.tyre_load import loaded_wear
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.io.codec import Coded, at
 from hardpoint.io.documents import Document
@@ -26,8 +27,6 @@ from hardpoint.kinematics.sweep import sweep_batch
 from hardpoint.tyre.model import TyreModel
 from hardpoint.tyre.wear import wear_of_curves
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
 
 
 def with_spring(corner: Corner, spring: SizedSpring) -> Corner:

@@ -14,6 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from hardpoint.analyses.common import increasing_grid
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError
 from hardpoint.kinematics.sweep import sweep_batch
@@ -23,7 +24,6 @@ from hardpoint.values import by_value
 if TYPE_CHECKING:
     import pandas as pd
 
-FloatArray = npt.NDArray[np.float64]
 
 MAP_METRICS: tuple[str, ...] = ("camber_deg", "toe_deg", "caster_deg", "kpi_deg",
                                 "scrub_radius_mm", "trail_mm")

@@ -36,6 +36,7 @@ import numpy.typing as npt
 from scipy.optimize import brentq
 
 from hardpoint.analyses.common import increasing_grid, solve_corner
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.errors import KinematicsError
 from hardpoint.kinematics.sweep import DEFAULT_TRAVEL_MM
@@ -46,7 +47,6 @@ from hardpoint.values import by_value
 if TYPE_CHECKING:
     import pandas as pd
 
-FloatArray = npt.NDArray[np.float64]
 
 CURVATURE_STEP_MM = 0.05
 """Half-step of the central differences for the motion ratio and its slope, mm."""

@@ -52,6 +52,7 @@ from hardpoint.analyses.common import (
     take,
 )
 from hardpoint.analyses.rates import SpringModel, spring_model
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.errors import KinematicsError
 from hardpoint.kinematics import alignment
@@ -62,7 +63,6 @@ from hardpoint.values import by_value
 if TYPE_CHECKING:
     import pandas as pd
 
-FloatArray = npt.NDArray[np.float64]
 
 DEFAULT_ROLL_DEG = np.linspace(-6.0, 6.0, 121)
 """Default roll angles, deg."""

@@ -41,6 +41,7 @@ from hardpoint.analyses.common import (
     solve_corner,
     take,
 )
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError
 from hardpoint.kinematics import alignment
@@ -50,7 +51,6 @@ from hardpoint.values import by_value
 if TYPE_CHECKING:
     import pandas as pd
 
-FloatArray = npt.NDArray[np.float64]
 
 DEFAULT_RACK_MM = np.linspace(-60.0, 60.0, 121)
 """Default rack travel, mm."""

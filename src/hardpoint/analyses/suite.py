@@ -10,7 +10,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 
 from hardpoint.analyses.antigeometry import AntiGeometry, anti_geometry
 from hardpoint.analyses.maps import (
@@ -22,12 +21,11 @@ from hardpoint.analyses.maps import (
 from hardpoint.analyses.rates import Rates, rates
 from hardpoint.analyses.roll import DEFAULT_ROLL_DEG, Roll, roll_analysis
 from hardpoint.analyses.steer import DEFAULT_RACK_MM, Steer, steer_analysis
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.errors import HardpointError
 from hardpoint.kinematics.sweep import DEFAULT_TRAVEL_MM
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
 
 ANALYSES: tuple[str, ...] = ("roll", "steer", "anti", "rates", "maps")
 

@@ -29,15 +29,13 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import BoolArray, FloatArray
 from hardpoint.corner import Corner
 from hardpoint.kinematics.sweep import Sweep, sweep_batch
 from hardpoint.tyre.model import LargeDeflectionWarning, TyreModel
 from hardpoint.tyre.radial import bottoming_deflection_mm
 from hardpoint.tyre.wear import SweepWear, wear_of_curves
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
-BoolArray = npt.NDArray[np.bool_]
 
 
 @by_value

@@ -23,13 +23,12 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.defaults import HALF_RANGE_MM
 from hardpoint.errors import InputError
 from hardpoint.executor import Executor, concatenate, in_batches, run_chunked
 from hardpoint.names import DESIGN_VARIABLES, RESPONSES, dv_number, variable_index
-
-FloatArray = npt.NDArray[np.float64]
 
 DEFAULT_HALF_RANGE_MM = HALF_RANGE_MM
 """Default bound of every design variable: baseline ± 20 mm."""

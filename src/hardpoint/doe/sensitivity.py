@@ -47,6 +47,7 @@ import numpy.typing as npt
 import pandas as pd
 import scipy.linalg
 
+from hardpoint.arrays import FloatArray
 from hardpoint.defaults import (
     SELECTION_RESPONSES,
     SENSITIVITY_METHODS,
@@ -62,7 +63,6 @@ from hardpoint.errors import HardpointError, InputError
 from hardpoint.names import DESIGN_VARIABLES, dv_number
 from hardpoint.values import by_value
 
-FloatArray = npt.NDArray[np.float64]
 Evaluate = Callable[[FloatArray], Mapping[str, npt.ArrayLike]]
 """A model ``X (n, k) -> {response: y (n,)}``, NaN where a design cannot be evaluated."""
 

@@ -38,10 +38,10 @@ import pandas as pd
 from scipy.stats import qmc
 
 from hardpoint import defaults
+from hardpoint.arrays import FloatArray
 from hardpoint.blas import one_blas_thread
 from hardpoint.errors import InputError
 
-FloatArray = npt.NDArray[np.float64]
 Evaluate = Callable[[FloatArray], Mapping[str, npt.ArrayLike]]
 
 R2_LIMIT = 0.95

@@ -34,6 +34,7 @@ from typing import Any, Protocol, overload
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import BoolArray, FloatArray
 from hardpoint.corner import Corner, Tolerances
 from hardpoint.defaults import (
     MANUFACTURING_TOLERANCE_MM,
@@ -54,9 +55,6 @@ from hardpoint.executor import (
 )
 from hardpoint.names import RESPONSES, variable_index
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
-BoolArray = npt.NDArray[np.bool_]
 
 DEFAULT_TOLERANCE_MM = MANUFACTURING_TOLERANCE_MM
 """Tolerance of every coordinate when a corner file has no ``[tolerances]`` table (see

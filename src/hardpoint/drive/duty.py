@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.defaults import CamberMode
 from hardpoint.drive import quarter_car as qcar
@@ -33,8 +34,6 @@ from hardpoint.errors import InputError
 from hardpoint.executor import Executor, run_chunked
 from hardpoint.io.study_file import DriveSettings
 from hardpoint.kinematics.sweep import sweep_batch
-
-FloatArray = npt.NDArray[np.float64]
 
 WEAR_METRICS = ("wear_per_km_j", "weighted_wear_nmm", "comprehensive_wear_nmm",
                 "contact_loss_fraction", "mean_tyre_load_n")

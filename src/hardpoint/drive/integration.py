@@ -14,12 +14,11 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.drive import kernel
 from hardpoint.drive.kernel import CHANNELS, STATS
 from hardpoint.drive.quarter_car import QuarterCar, _check_number, natural_frequencies
 from hardpoint.errors import InputError
-
-FloatArray = npt.NDArray[np.float64]
 
 SOURCE = "quarter car"
 

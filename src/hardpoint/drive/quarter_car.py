@@ -56,6 +56,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError
 from hardpoint.modes import two_mass_damping_ratios, two_mass_frequencies_hz
@@ -67,8 +68,6 @@ from hardpoint.tyre.radial import (
     tyre_damping_n_s_per_m,
 )
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
 
 SOURCE = "quarter car"
 

@@ -40,6 +40,7 @@ from typing import Any, overload
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.defaults import DRIVE_TERRAIN_PRESET, CamberMode
 from hardpoint.drive import integration as integ
@@ -49,8 +50,6 @@ from hardpoint.drive.tyre_adapter import _brush_wear_nmm, _tyre_model, _wear_ene
 from hardpoint.errors import InputError
 from hardpoint.kinematics.sweep import Sweep
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
 
 SOURCE = "drive"
 

@@ -54,10 +54,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.errors import InputError
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
 
 N0_CYCLES_PER_M = 0.1
 """Reference spatial frequency of ISO 8608, cycle/m."""

@@ -7,11 +7,9 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
-import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
-
-FloatArray = npt.NDArray[np.float64]
 
 
 def _tyre_model(corner: Corner):  # type: ignore[no-untyped-def]

@@ -23,14 +23,12 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
-import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.names import POINT_INDEX
 
 if TYPE_CHECKING:
     from hardpoint.corner import Corner
-
-FloatArray = npt.NDArray[np.float64]
 
 
 def camber_deg(spin_axis: FloatArray) -> FloatArray:

@@ -17,12 +17,11 @@ import numpy as np
 import numpy.typing as npt
 from scipy.optimize import least_squares
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.kinematics import alignment
 from hardpoint.names import POINT_INDEX
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
 
 # unknown moving points, 3 coordinates each
 MOVING = ("lca_outer", "lwr_strut_mount", "uca_outer", "tierod_outer", "wheel_center", "spin_point")

@@ -7,8 +7,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.kinematics import alignment
 from hardpoint.kinematics.alignment import ground_directions
@@ -18,7 +18,6 @@ from hardpoint.values import by_value
 if TYPE_CHECKING:
     from hardpoint.kinematics.sweep import Sweep
 
-FloatArray = npt.NDArray[np.float64]
 
 LINKS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("lower arm", ("lca_front", "lca_outer", "lca_rear")),

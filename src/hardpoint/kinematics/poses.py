@@ -9,10 +9,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.names import POINT_INDEX
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
 
 OK = 0
 FAIL_UPPER_ARM = 1

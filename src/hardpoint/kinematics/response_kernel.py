@@ -33,6 +33,7 @@ import numba as nb
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError
 from hardpoint.kernel_cache import forget_stale
@@ -60,7 +61,6 @@ forget_stale(__file__, *(os.path.join(os.path.dirname(__file__), name)
 if TYPE_CHECKING:
     from hardpoint.tyre.model import TyreModel
 
-FloatArray = npt.NDArray[np.float64]
 
 N_RESPONSES = len(RESPONSES)
 _R = {name: i for i, name in enumerate(RESPONSES)}

@@ -43,6 +43,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.defaults import CamberMode
 from hardpoint.errors import InputError
@@ -53,7 +54,6 @@ from hardpoint.names import PAPER_RESPONSES, POINT_INDEX, RESPONSES, WEAR_RESPON
 if TYPE_CHECKING:
     from hardpoint.tyre.model import TyreModel
 
-FloatArray = npt.NDArray[np.float64]
 
 WEAR_MODE: CamberMode = "parts"
 """Camber mode of the wear responses (see :meth:`hardpoint.tyre.model.TyreModel.wear`)."""

@@ -44,6 +44,7 @@ import numba as nb
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.errors import InputError
 from hardpoint.kernel_cache import forget_stale
 from hardpoint.kinematics.poses import (  # re-exported: the status codes and the poses
@@ -63,7 +64,6 @@ from hardpoint.values import by_value
 # the kernels compile in the status codes of poses.py: a change there retires their cache
 forget_stale(__file__, os.path.join(os.path.dirname(__file__), "poses.py"))
 
-FloatArray = npt.NDArray[np.float64]
 
 METHODS: tuple[str, str] = ("secant", "newton")
 """Iterations of :func:`solve` on the lower-arm angle (index = kernel method code)."""

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.defaults import TRAVEL_MAX_MM, TRAVEL_MIN_MM, TRAVEL_POINTS
 from hardpoint.errors import InputError, KinematicsError
@@ -20,7 +21,6 @@ from hardpoint.values import by_value
 if TYPE_CHECKING:
     import pandas as pd
 
-FloatArray = npt.NDArray[np.float64]
 
 DEFAULT_TRAVEL_MM = np.linspace(TRAVEL_MIN_MM, TRAVEL_MAX_MM, TRAVEL_POINTS)
 """The default stroke: parallel wheel travel of +/-120 mm in 241 points."""

@@ -43,13 +43,11 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import BoolArray, FloatArray
 from hardpoint.corner import Corner, Materials
 from hardpoint.errors import KinematicsError
 from hardpoint.kinematics.alignment import camber_deg, toe_deg
 from hardpoint.names import POINT_INDEX
-
-FloatArray = npt.NDArray[np.float64]
-BoolArray = npt.NDArray[np.bool_]
 
 CHASSIS_POINTS: tuple[str, ...] = ("uca_front", "uca_rear", "lca_front", "lca_rear",
                                    "tierod_inner", "top_mount")

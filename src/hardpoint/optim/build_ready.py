@@ -57,6 +57,7 @@ import numpy as np
 import numpy.typing as npt
 
 from hardpoint import defaults
+from hardpoint.arrays import BoolArray, FloatArray
 from hardpoint.blas import one_blas_thread
 from hardpoint.corner import Corner, Tolerances
 from hardpoint.doe.design_variables import DesignSpace
@@ -87,8 +88,6 @@ from hardpoint.optim.shift_search import (
 if TYPE_CHECKING:  # numba loads when a kernel is first used, not on import
     from hardpoint.kinematics.response_kernel import FusedResponses
 
-FloatArray = npt.NDArray[np.float64]
-BoolArray = npt.NDArray[np.bool_]
 
 Alignment = Literal["aligned", "built"]
 ALIGNMENTS: tuple[str, ...] = defaults.ALIGNMENTS
@@ -96,7 +95,6 @@ ALIGNMENTS: tuple[str, ...] = defaults.ALIGNMENTS
 
 NEAR_SIGMA = 3.0
 """A constraint bound within this many sigma of its limit counts in the first k."""
-
 
 
 @dataclass(frozen=True)

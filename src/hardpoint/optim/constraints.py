@@ -37,6 +37,7 @@ import numpy as np
 import numpy.typing as npt
 
 from hardpoint import defaults
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError
 from hardpoint.expressions import parse_expression
@@ -50,7 +51,6 @@ from hardpoint.names import (
     STEERED_RESPONSES,
 )
 
-FloatArray = npt.NDArray[np.float64]
 
 def _unit(terms: Mapping[str, float]) -> str:
     """The unit of a response expression: that of its terms (they must share one)."""

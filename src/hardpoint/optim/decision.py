@@ -9,8 +9,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.names import RESPONSES
 from hardpoint.optim.constraints import ConstraintSet, Slack
 from hardpoint.optim.models import (
@@ -21,8 +21,6 @@ from hardpoint.optim.models import (
     penalised,
     violation,
 )
-
-FloatArray = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True, eq=False)

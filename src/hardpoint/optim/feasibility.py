@@ -37,12 +37,12 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.blas import one_blas_thread
 from hardpoint.doe.design_variables import DesignSpace
 from hardpoint.errors import InputError
 from hardpoint.names import DESIGN_VARIABLES
 
-FloatArray = npt.NDArray[np.float64]
 GFunction = Callable[[FloatArray], FloatArray]
 """``X (n, n_var) -> G (n, n_g)``: normalised constraints, ``<= 0`` met; NaN = not assembled."""
 
@@ -368,8 +368,6 @@ class NextStep:
     def feasible(self) -> bool:
         """Whether the re-run found a feasible point."""
         return self.best_max_g <= 0.0
-
-
 
 
 def next_steps(

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import BoolArray, FloatArray
 from hardpoint.corner import Corner
 from hardpoint.defaults import (
     OBJECTIVES,
@@ -35,8 +36,6 @@ from hardpoint.values import by_value
 if TYPE_CHECKING:
     pass
 
-FloatArray = npt.NDArray[np.float64]
-BoolArray = npt.NDArray[np.bool_]
 
 PENALTY = 1.0e3
 """Objective value and normalised violation given to a design that cannot assemble."""

@@ -63,6 +63,7 @@ import numpy as np
 import numpy.typing as npt
 
 from hardpoint import defaults
+from hardpoint.arrays import BoolArray, FloatArray
 from hardpoint.errors import InputError
 from hardpoint.io.files import write_bytes
 from hardpoint.optim.checkpoint import (
@@ -80,9 +81,6 @@ from hardpoint.optim.checkpoint import (
 )
 from hardpoint.optim.feasibility import check_box
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
-BoolArray = npt.NDArray[np.bool_]
 
 BatchFunction = Callable[[FloatArray], tuple[FloatArray, FloatArray]]
 """``X (n, n_var) -> (F (n, n_obj), G (n, n_constr))``, every value finite."""

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import BoolArray, FloatArray
 from hardpoint.blas import one_blas_thread
 from hardpoint.corner import Corner
 from hardpoint.defaults import (
@@ -49,9 +50,7 @@ from hardpoint.optim.feasibility import (
 from hardpoint.optim.models import (
     DEFAULT_WEIGHTS,
     PENALTY,
-    BoolArray,
     ExactModel,
-    FloatArray,
     ModelOutput,
     ResponseModel,
     SurrogateModel,

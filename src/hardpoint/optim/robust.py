@@ -36,6 +36,7 @@ import numpy as np
 import numpy.typing as npt
 
 from hardpoint import defaults
+from hardpoint.arrays import BoolArray, FloatArray
 from hardpoint.corner import Corner, Tolerances
 from hardpoint.doe.tolerance import (
     CONFIDENCE,
@@ -73,9 +74,6 @@ from hardpoint.optim.robust_report import (
     YieldEstimate,
 )
 from hardpoint.values import by_value
-
-FloatArray = npt.NDArray[np.float64]
-BoolArray = npt.NDArray[np.bool_]
 
 DEFAULT_ROBUST_SAMPLES = defaults.ROBUST_SAMPLES
 DEFAULT_QUANTILE = defaults.ROBUST_QUANTILE

@@ -26,10 +26,10 @@ from typing import ClassVar
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.io.codec import Coded, at, decode
 from hardpoint.io.documents import Document, Fields, finite_or_none
 
-FloatArray = npt.NDArray[np.float64]
 Row = tuple[float | None, ...]
 
 BASELINE = "baseline"

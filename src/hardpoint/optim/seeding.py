@@ -10,6 +10,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.doe.design_variables import DesignSpace
 from hardpoint.names import DESIGN_VARIABLES
@@ -22,8 +23,6 @@ from hardpoint.optim.feasibility import (
     next_steps,
 )
 from hardpoint.optim.models import ResponseModel, model_fg, model_g, objectives
-
-FloatArray = npt.NDArray[np.float64]
 
 
 def _feasibility_g(model: ResponseModel, space: DesignSpace, constraints: ConstraintSet

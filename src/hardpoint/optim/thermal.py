@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, ClassVar, NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import BoolArray, FloatArray
 from hardpoint.corner import MATERIAL_DEFAULTS, Corner, Materials
 from hardpoint.io.codec import Coded, at
 from hardpoint.io.documents import Document
@@ -32,8 +33,6 @@ from hardpoint.optim.constraints import DEFAULT_SLACK, ConstraintSet, Slack
 if TYPE_CHECKING:
     from hardpoint.kinematics.response_kernel import FusedResponses
 
-FloatArray = npt.NDArray[np.float64]
-BoolArray = npt.NDArray[np.bool_]
 
 STATES: tuple[str, str, str] = ("cold", "reference", "hot")
 """The temperatures a corner is judged at, in this order."""

@@ -14,9 +14,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
-import numpy.typing as npt
 
 from hardpoint.analyses.maps import SteerGuards
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner, Materials
 from hardpoint.doe.design_variables import DesignSpace, KinematicEvaluator
 from hardpoint.errors import InputError
@@ -167,9 +167,6 @@ def surrogate_model(options: OptimizeOptions, space: DesignSpace, out: Path,
     digest = hashlib.sha256(surfaces.to_json().encode()).hexdigest()[:16]
     return (SurrogateModel(tuple(surfaces.names), surfaces.predict),
             f"surrogate: {source} [{digest}]", f"surrogate [{digest}]")
-
-
-FloatArray = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True, eq=False)

@@ -11,9 +11,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-import numpy.typing as npt
-
 from hardpoint import defaults as d
 from hardpoint.analyses.maps import SteerGuards
 from hardpoint.corner import Corner
@@ -49,7 +46,6 @@ SCREEN_BY: tuple[str, ...] = used_responses(d.OBJECTIVES, DEFAULT_CONSTRAINTS)
 """The default screening responses: every response of the default objectives and
 constraints (the paper's, the guards')."""
 
-FloatArray = npt.NDArray[np.float64]
 
 OPTIMIZATION = "optimisation"
 """The source an :class:`OptimizeOptions` refusal names (its key is the field)."""

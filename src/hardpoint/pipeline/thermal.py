@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner, Materials
 from hardpoint.io.files import atomic_path
 from hardpoint.kinematics.sweep import Sweep, sweep
@@ -33,7 +34,6 @@ from hardpoint.plotting.thermal import thermal_figure
 if TYPE_CHECKING:
     import pandas as pd
 
-FloatArray = npt.NDArray[np.float64]
 
 THERMAL_FILES = ("thermal.json", "thermal.csv", "thermal.png")
 """Files written by :func:`run_thermal`."""

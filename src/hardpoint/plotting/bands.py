@@ -13,12 +13,12 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-import numpy.typing as npt
+
+from hardpoint.arrays import FloatArray
 
 if TYPE_CHECKING:
     from hardpoint.kinematics.sweep import Sweep
 
-FloatArray = npt.NDArray[np.float64]
 
 # response -> (metric of the curve, where along the stroke: "max", "min", "design")
 RESPONSE_PLACES: dict[str, tuple[str, str]] = {

@@ -4,16 +4,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import numpy as np
-import numpy.typing as npt
 from matplotlib.figure import Figure
 
 from hardpoint import palette
+from hardpoint.arrays import FloatArray
 from hardpoint.palette import Series
 from hardpoint.plotting.bands import range_levels
 from hardpoint.tyre.wear import SweepWear, WearCurve
-
-FloatArray = npt.NDArray[np.float64]
 
 _ANGLE_LABEL = {"camber": "camber, deg (toe 0)", "toe": "toe, deg (camber 0)"}
 
@@ -85,7 +82,6 @@ def stroke_figure(results: Sequence[SweepWear], labels: Sequence[str] | None = N
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     return fig
-
 
 
 def effect_label(curve: WearCurve, *, with_mode: bool = False) -> str:

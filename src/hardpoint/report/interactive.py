@@ -16,13 +16,12 @@ import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
 from hardpoint import palette
+from hardpoint.arrays import FloatArray
 from hardpoint.kinematics.outline import PoseOutline
 from hardpoint.kinematics.sweep import Sweep
 from hardpoint.optim.robust_report import RobustComparison
 from hardpoint.palette import Series
 from hardpoint.plotting.bands import Band, data_range, range_levels
-
-FloatArray = npt.NDArray[np.float64]
 
 LAYOUT = {"template": "plotly_white", "margin": {"l": 60, "r": 20, "t": 60, "b": 50}}
 _DASH = {"solid": "solid", "dash": "dash", "dot": "dot", "dashdot": "dashdot"}

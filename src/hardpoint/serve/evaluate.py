@@ -29,8 +29,6 @@ from hardpoint.optim.constraints import DEFAULT_CONSTRAINTS, ConstraintCheck, Co
 from hardpoint.tyre.model import TyreModel
 from hardpoint.tyre.wear import SweepWear, wear_of_sweep
 
-FloatArray = npt.NDArray[np.float64]
-
 CURVE_METRICS: tuple[str, ...] = (
     "camber_deg", "toe_deg", "caster_deg", "kpi_deg", "trail_mm", "scrub_radius_mm",
     "half_track_change_mm", "wheel_center_x_shift_mm",

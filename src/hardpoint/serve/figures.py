@@ -17,6 +17,7 @@ import numpy.typing as npt
 import plotly.graph_objects as go
 
 from hardpoint import palette
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.kinematics.outline import PoseOutline, pose_outlines
 from hardpoint.kinematics.solver import Poses
@@ -25,8 +26,6 @@ from hardpoint.plotting.bands import constraint_bands
 from hardpoint.report import interactive
 from hardpoint.serve.evaluate import CURVE_METRICS, Evaluation
 from hardpoint.tyre.wear import effect_curve
-
-FloatArray = npt.NDArray[np.float64]
 
 SERIES: tuple[palette.Series, palette.Series] = (palette.series("baseline"),
                                                  palette.series("chosen", "current"))

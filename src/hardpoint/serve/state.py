@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError
 from hardpoint.io import corner_from_text, corner_to_text
@@ -28,8 +29,6 @@ from hardpoint.io.checks import check_name
 from hardpoint.io.corner_file import check_points
 from hardpoint.names import AXES, POINTS, variable_index
 from hardpoint.serve.files import MAX_UPLOAD_BYTES
-
-FloatArray = npt.NDArray[np.float64]
 
 MAX_HISTORY = 200
 """Designs kept for undo; older ones are dropped."""

@@ -10,11 +10,11 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.defaults import CAMBER_MODES
 from hardpoint.errors import InputError
 from hardpoint.values import by_value
 
-FloatArray = npt.NDArray[np.float64]
 ArrayLike = npt.ArrayLike
 
 MARCH_STEPS = 20_000

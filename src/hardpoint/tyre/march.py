@@ -17,7 +17,6 @@ from hardpoint.tyre.brush import (
     _positive,
 )
 
-FloatArray = npt.NDArray[np.float64]
 ArrayLike = npt.ArrayLike
 
 

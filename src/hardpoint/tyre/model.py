@@ -63,6 +63,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.defaults import CAMBER_MODES, CamberMode
 from hardpoint.errors import InputError
 from hardpoint.tyre.brush import (
@@ -86,7 +87,6 @@ from hardpoint.values import by_value
 if TYPE_CHECKING:
     from hardpoint.corner import Corner
 
-FloatArray = npt.NDArray[np.float64]
 ArrayLike = npt.ArrayLike
 
 DEFLECTION_WARNING_RATIO = 0.2

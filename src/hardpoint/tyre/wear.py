@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.arrays import FloatArray
 from hardpoint.defaults import CAMBER_MODES, CamberMode
 from hardpoint.errors import InputError
 from hardpoint.io.codec import Encoded
@@ -35,8 +36,6 @@ from hardpoint.values import by_value
 
 if TYPE_CHECKING:
     import pandas as pd
-
-FloatArray = npt.NDArray[np.float64]
 
 
 class StrokeCurves(Protocol):
