@@ -68,6 +68,25 @@ def test_plain_progress_prints_at_least_every_interval() -> None:
     assert "left" in lines[0]
 
 
+def test_a_progress_learns_its_total_while_it_runs() -> None:
+    # hardpoint tolerance knows how many built corners it solves only once the run starts
+    stream = io.StringIO()
+    with Reporter("samples", None, terminal=False, stream=stream, interval_s=0.02) as bar:
+        time.sleep(0.05)
+        bar.update(5, total=20)
+        time.sleep(0.05)
+        bar.update(20, total=20)
+    lines = stream.getvalue().splitlines()
+    assert lines[-1].startswith("samples: ") and "20/20" in lines[-1]
+    assert any("5/20" in line for line in lines), lines
+    # and a count learnt late leaves the heartbeat bookkeeping as it found it
+    beat_out = io.StringIO()
+    beat = Heartbeat("study", stream=beat_out, interval_s=0.02).start()
+    time.sleep(0.07)
+    beat.stop()
+    assert beat_out.getvalue().startswith("study: ")
+
+
 def test_a_heartbeat_is_quiet_while_a_counted_progress_prints() -> None:
     beat_out, bar_out = io.StringIO(), io.StringIO()
     beat = Heartbeat("study 5/8: NSGA-II", stream=beat_out, interval_s=0.02).start()

@@ -34,6 +34,7 @@ class _Plain:
         self.label, self.total, self.stream, self.interval_s = label, total, stream, interval_s
         self.completed = 0
         self.status = ""
+        self._counted = False
         self.started = time.perf_counter()
         self._stop = threading.Event()
         self._lock = threading.Lock()
@@ -59,14 +60,19 @@ class _Plain:
         while not self._stop.wait(self.interval_s):
             self._emit()
 
-    def update(self, completed: int | None = None, status: str = "") -> None:
+    def update(self, completed: int | None = None, status: str = "",
+               total: int | None = None) -> None:
         with self._lock:
             if completed is not None:
                 self.completed = completed
+            if total is not None:
+                self.total = total
             self.status = status
 
     def __enter__(self) -> _Plain:
-        if self.total is not None:
+        # a heartbeat is one not counted when it starts (a count learnt later still prints)
+        self._counted = self.total is not None
+        if self._counted:
             _Plain.counted_active += 1
         self._thread.start()
         return self
@@ -74,7 +80,7 @@ class _Plain:
     def __exit__(self, *exc: object) -> None:
         self._stop.set()
         self._thread.join()
-        if self.total is not None:
+        if self._counted:
             _Plain.counted_active -= 1
         if self.total and self.completed >= self.total:
             self._emit()
@@ -127,11 +133,13 @@ class Reporter:
         else:
             self._plain = _Plain(label, total, stream or sys.stderr, interval_s)
 
-    def update(self, completed: int | None = None, status: str = "") -> None:
+    def update(self, completed: int | None = None, status: str = "",
+               total: int | None = None) -> None:
+        """Say how far the work is (``total``: the number of steps, once it is known)."""
         if self._bar is not None:
-            self._bar.update(self._task, completed=completed, status=status)
+            self._bar.update(self._task, completed=completed, status=status, total=total)
         elif self._plain is not None:
-            self._plain.update(completed, status)
+            self._plain.update(completed, status, total)
 
     def __enter__(self) -> Reporter:
         if self._bar is not None:

@@ -20,7 +20,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -191,15 +190,7 @@ def report(result: ToleranceResult) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-    )
-
+    from hardpoint.cli.progress import Reporter
     from hardpoint.doe.tolerance import run_tolerance
 
     start = time.perf_counter()
@@ -218,20 +209,13 @@ def run(args: argparse.Namespace) -> int:
     print("  built corners " + ("aligned after assembly (static camber by a shim, toe by the "
                                 "tie rod)" if args.alignment == "aligned" else
                                 "as built, not aligned (--alignment built)"))
-    progress = Progress(TextColumn("[bold]samples"), BarColumn(), MofNCompleteColumn(),
-                        TimeElapsedColumn(), console=Console(stderr=True),
-                        disable=args.no_progress or not sys.stderr.isatty())
-    task = progress.add_task("tolerance", total=None)
-
-    def on_progress(done: int, total: int) -> None:
-        progress.update(task, completed=done, total=total)
-
     try:
-        with progress:
+        with Reporter("samples", None, enabled=not args.no_progress) as bar:
             result = run_tolerance(corner, tolerances, n_samples=args.samples, seed=args.seed,
                                    sampler=args.sampler, method=args.method,
                                    constraints=constraints, travel_mm=travel,
-                                   executor=executor, on_progress=on_progress,
+                                   executor=executor,
+                                   on_progress=lambda done, total: bar.update(done, total=total),
                                    reference=reference, alignment=args.alignment)
     finally:
         executor.close()
