@@ -48,6 +48,25 @@ TRAVEL_POINTS = 241
 TRAVEL_TEXT = "-120:120:241"
 """The default stroke as ``MIN:MAX:N`` (mm, mm, count), jounce positive."""
 
+ROLL_RANGE_DEG: tuple[float, float, int] = (-6.0, 6.0, 121)
+"""The roll analysis's body roll angles (MIN, MAX, N), deg, right side down +."""
+
+RACK_RANGE_MM: tuple[float, float, int] = (-60.0, 60.0, 121)
+"""The steering analysis's rack travel (MIN, MAX, N), mm, tie-rod inner points along +y."""
+
+MAP_TRAVEL_RANGE_MM: tuple[float, float, int] = (-120.0, 120.0, 49)
+MAP_RACK_RANGE_MM: tuple[float, float, int] = (-60.0, 60.0, 25)
+"""The grid lines of the travel x rack maps (MIN, MAX, N), mm."""
+
+
+def range_text(grid: tuple[float, float, int]) -> str:
+    """A grid ``(MIN, MAX, N)`` as the ``MIN:MAX:N`` text the command line takes.
+
+    >>> range_text(ROLL_RANGE_DEG)
+    '-6:6:121'
+    """
+    return f"{grid[0]:g}:{grid[1]:g}:{grid[2]}"
+
 HALF_RANGE_MM = 20.0
 """Half-range of every design variable: baseline ± 20 mm."""
 

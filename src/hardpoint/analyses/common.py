@@ -35,6 +35,12 @@ from hardpoint.values import by_value
 VELOCITY_STEP_MM = 0.01
 """Half-step in wheel travel of the central differences behind every velocity, mm."""
 
+MAX_ITER = 60
+"""Secant iterations allowed to the outer solves of the analyses (the ground's tangency to
+both wheels in roll; in steering, the wheel travel that holds the lower arm at its
+straight-ahead angle, for the jacking); a point that does not converge within them is
+flagged with its status, not returned as a value."""
+
 VEHICLE_KEYS_FOR: dict[str, tuple[str, ...]] = {
     "steer": ("wheelbase_mm",),
     "anti": ("wheelbase_mm", "cg_height_mm", "brake_front_share", "drive_front_share"),
@@ -284,6 +290,6 @@ def increasing_grid(values: npt.ArrayLike | None, default: FloatArray, source: s
     return travel_grid(values, source=source, key=key, least=least, problem=problem, also=also)
 
 
-__all__ = ["VELOCITY_STEP_MM", "PoseTriplet", "contact_on_ground", "design_contact_point",
-           "first_failure", "ground_normal", "increasing_grid", "knuckle_frame", "mirror",
-           "require_vehicle", "solve_corner", "take", "with_vehicle"]
+__all__ = ["MAX_ITER", "VELOCITY_STEP_MM", "PoseTriplet", "contact_on_ground",
+           "design_contact_point", "first_failure", "ground_normal", "increasing_grid",
+           "knuckle_frame", "mirror", "require_vehicle", "solve_corner", "take", "with_vehicle"]

@@ -16,6 +16,7 @@ import numpy.typing as npt
 from hardpoint.analyses.common import increasing_grid
 from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
+from hardpoint.defaults import MAP_RACK_RANGE_MM, MAP_TRAVEL_RANGE_MM
 from hardpoint.errors import InputError
 from hardpoint.kinematics.sweep import sweep_batch
 from hardpoint.names import STEERED_RESPONSES
@@ -29,8 +30,8 @@ MAP_METRICS: tuple[str, ...] = ("camber_deg", "toe_deg", "caster_deg", "kpi_deg"
                                 "scrub_radius_mm", "trail_mm")
 """The alignment metrics of a travel x steer map."""
 
-DEFAULT_MAP_TRAVEL_MM = np.linspace(-120.0, 120.0, 49)
-DEFAULT_MAP_RACK_MM = np.linspace(-60.0, 60.0, 25)
+DEFAULT_MAP_TRAVEL_MM = np.linspace(*MAP_TRAVEL_RANGE_MM)
+DEFAULT_MAP_RACK_MM = np.linspace(*MAP_RACK_RANGE_MM)
 
 
 @by_value

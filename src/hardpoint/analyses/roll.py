@@ -40,6 +40,7 @@ import numpy as np
 import numpy.typing as npt
 
 from hardpoint.analyses.common import (
+    MAX_ITER,
     PoseTriplet,
     contact_on_ground,
     design_contact_point,
@@ -54,6 +55,7 @@ from hardpoint.analyses.common import (
 from hardpoint.analyses.rates import SpringModel, spring_model
 from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
+from hardpoint.defaults import ROLL_RANGE_DEG
 from hardpoint.errors import KinematicsError
 from hardpoint.kinematics import alignment
 from hardpoint.kinematics.solver import FAIL_UNREACHED, OK
@@ -64,7 +66,7 @@ if TYPE_CHECKING:
     import pandas as pd
 
 
-DEFAULT_ROLL_DEG = np.linspace(-6.0, 6.0, 121)
+DEFAULT_ROLL_DEG = np.linspace(*ROLL_RANGE_DEG)
 """Default roll angles, deg."""
 
 ROLL_STEP_DEG = 0.05
@@ -73,7 +75,6 @@ ROLL_STEP_DEG = 0.05
 TANGENCY_TOL_MM = 1e-9
 """Tolerance of the ground's tangency to both wheels, mm."""
 
-_MAX_ITER = 60
 _NOT_CONVERGED = 99  # status of a roll angle whose tangency did not converge
 
 COLUMNS: tuple[str, ...] = (
@@ -196,7 +197,7 @@ def _solve_travel(axle: _Axle, roll_rad: FloatArray, half_track: float) -> tuple
     s_best = s_prev.copy()
     s_cur = s_prev + 1e-3
     f_cur, ok_cur, st_cur = axle.tangency(np.where(failed | conv, 0.0, s_cur), normal)
-    for _ in range(_MAX_ITER):
+    for _ in range(MAX_ITER):
         newly = ~failed & ~conv & ~ok_cur
         status = np.where(newly, st_cur, status)
         failed |= newly

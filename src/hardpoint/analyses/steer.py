@@ -34,6 +34,7 @@ import numpy as np
 import numpy.typing as npt
 
 from hardpoint.analyses.common import (
+    MAX_ITER,
     design_contact_point,
     first_failure,
     increasing_grid,
@@ -43,6 +44,7 @@ from hardpoint.analyses.common import (
 )
 from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner
+from hardpoint.defaults import RACK_RANGE_MM
 from hardpoint.errors import InputError
 from hardpoint.kinematics import alignment
 from hardpoint.kinematics.solver import FAIL_UNREACHED, OK, Poses
@@ -52,14 +54,13 @@ if TYPE_CHECKING:
     import pandas as pd
 
 
-DEFAULT_RACK_MM = np.linspace(-60.0, 60.0, 121)
+DEFAULT_RACK_MM = np.linspace(*RACK_RANGE_MM)
 """Default rack travel, mm."""
 
 RACK_STEP_MM = 0.01
 """Half-step in rack travel of the central difference of the steer gain, mm."""
 
 ANGLE_TOL_DEG = 1e-10
-_MAX_ITER = 60
 _ARM_NOT_HELD = 98  # status: the jacking solve (lower arm at its straight-ahead angle) failed
 
 SIDE_METRICS: tuple[str, ...] = ("steer_deg", "toe_deg", "camber_deg", "caster_deg", "kpi_deg",
@@ -195,7 +196,7 @@ def _fixed_arm(corner: Corner, rack: FloatArray, travel: float) -> tuple[
     conv = ~failed & (np.abs(f_prev) <= ANGLE_TOL_DEG)
     best = t_prev.copy()
     t_cur = t_prev + 0.1
-    for _ in range(_MAX_ITER):
+    for _ in range(MAX_ITER):
         active = ~failed & ~conv
         if not active.any():
             break

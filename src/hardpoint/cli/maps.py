@@ -6,6 +6,7 @@ import argparse
 
 from hardpoint.cli.analysis_args import corner_and_source, parse_range, warn, write_outputs
 from hardpoint.cli.common import add_corner_args, add_out_arg
+from hardpoint.defaults import MAP_RACK_RANGE_MM, MAP_TRAVEL_RANGE_MM, range_text
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -15,10 +16,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                     "per rack position) and write maps.csv (one row per grid point, solved "
                     "1/0) and maps.png (contours).")
     add_corner_args(p)
-    p.add_argument("--travel", metavar="MIN:MAX:N", default="-120:120:49",
-                   help="wheel travel, mm, jounce + (default -120:120:49)")
-    p.add_argument("--rack-mm", metavar="MIN:MAX:N", default="-60:60:25",
-                   help="rack travel, mm (default -60:60:25)")
+    travel, rack = range_text(MAP_TRAVEL_RANGE_MM), range_text(MAP_RACK_RANGE_MM)
+    p.add_argument("--travel", metavar="MIN:MAX:N", default=travel,
+                   help=f"wheel travel, mm, jounce + (default {travel})")
+    p.add_argument("--rack-mm", metavar="MIN:MAX:N", default=rack,
+                   help=f"rack travel, mm (default {rack})")
     add_out_arg(p, "out/maps")
     p.set_defaults(func=run)
 

@@ -6,6 +6,7 @@ import argparse
 
 from hardpoint.cli.analysis_args import corner_and_source, parse_range, warn, write_outputs
 from hardpoint.cli.common import add_corner_args, add_out_arg
+from hardpoint.defaults import ROLL_RANGE_DEG, range_text
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -16,8 +17,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                     "centre (height and lateral position), track and roll stiffness against "
                     "the body roll angle (right side down +). Writes roll.csv and roll.png.")
     add_corner_args(p)
-    p.add_argument("--roll-deg", metavar="MIN:MAX:N", default="-6:6:121",
-                   help="roll angles, deg, right side down + (default -6:6:121)")
+    p.add_argument("--roll-deg", metavar="MIN:MAX:N", default=range_text(ROLL_RANGE_DEG),
+                   help=f"roll angles, deg, right side down + (default "
+                        f"{range_text(ROLL_RANGE_DEG)})")
     add_out_arg(p, "out/roll")
     p.set_defaults(func=run)
 

@@ -13,6 +13,7 @@ from hardpoint.cli.analysis_args import (
     write_outputs,
 )
 from hardpoint.cli.common import add_corner_args, add_out_arg
+from hardpoint.defaults import RACK_RANGE_MM, range_text
 from hardpoint.errors import InputError
 
 KEYS = ("wheelbase_mm", "rack_travel_per_rev_mm")
@@ -26,8 +27,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
                     "caster, KPI, scrub and trail of each wheel, and jacking at fixed arms, "
                     "against rack travel. Writes steer.csv and steer.png.")
     add_corner_args(p)
-    p.add_argument("--rack-mm", metavar="MIN:MAX:N", default="-60:60:121",
-                   help="rack travel, mm, tie-rod inner points along +y (default -60:60:121)")
+    p.add_argument("--rack-mm", metavar="MIN:MAX:N", default=range_text(RACK_RANGE_MM),
+                   help="rack travel, mm, tie-rod inner points along +y (default "
+                        f"{range_text(RACK_RANGE_MM)})")
     p.add_argument("--travel", type=float, default=0.0, metavar="MM",
                    help="wheel travel held while steering, mm (default 0)")
     add_vehicle_args(p, KEYS)
