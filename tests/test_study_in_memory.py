@@ -144,6 +144,19 @@ def test_a_folder_without_a_study_is_named_in_one_line(tmp_path: Path, capsys) -
                    "missing: not the folder of a finished hardpoint study")
 
 
+def test_a_folder_a_study_still_holds_is_refused(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    # a study still writing into DIR (its lock held) is not re-rendered under it
+    from hardpoint.io.lock import LOCK_NAME, lock_folder
+
+    with lock_folder(tmp_path, "study"):
+        assert main(["report", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"hardpoint report: error: command line: DIR = '{tmp_path}': in use "
+                          "by another hardpoint run: PID ")
+    assert "(hardpoint study, since " in err and err.count("\n") == 0
+    assert not (tmp_path / LOCK_NAME).exists()
+
+
 def test_a_broken_setting_in_the_record_names_its_key(tmp_path: Path) -> None:
     import json
 

@@ -20,10 +20,23 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
 
 
 def run(args: argparse.Namespace) -> int:
+    from hardpoint.cli.flags import COMMAND_LINE
+    from hardpoint.errors import InputError, translated
+    from hardpoint.io.checks import OUTPUT
+    from hardpoint.io.lock import lock_folder
     from hardpoint.report.study_report import outcome_lines, read_study, write_report
 
-    outcome = read_study(args.folder)
-    path = write_report(outcome)
+    folder: Path = args.folder
+    if not folder.is_dir():
+        read_study(folder)  # names what is missing
+    # one run per folder: neither a study still writing there nor a second report
+    try:
+        lock = lock_folder(folder, "report", key="DIR")
+    except InputError as exc:
+        raise translated(exc, COMMAND_LINE, {(OUTPUT, "DIR"): "DIR"}) or exc from None
+    with lock:
+        outcome = read_study(folder)
+        path = write_report(outcome)
     for line in outcome_lines(outcome, path):
         print(line)
     return 0
