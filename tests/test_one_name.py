@@ -121,6 +121,44 @@ def test_slack_and_tolerances_are_distinct() -> None:
     assert constraints.DEFAULT_SLACK.of("deg") == d.TOLERANCE_DEG
 
 
+def test_one_constraint_result_shape() -> None:
+    """A constraint judged on a design is a ConstraintCheck everywhere: the evaluation, the
+    optimisation's result, summary.json's rows, the design server and the report's pair."""
+    from hardpoint.optim.constraints import ConstraintCheck, ConstraintSet
+    from hardpoint.optim.optimize import OptimizationResult
+    from hardpoint.optim.summary import OptimizationSummary
+    from hardpoint.report.results import ConstraintView
+    from hardpoint.serve.evaluate import Evaluation
+
+    classes = [(name, node.name) for name, tree in _modules() for node in ast.walk(tree)
+               if isinstance(node, ast.ClassDef) and node.name.startswith("Constraint")]
+    assert sorted(classes) == [
+        ("hardpoint.doe.tolerance", "ConstraintLike"),  # what the yield needs of a Constraint
+        ("hardpoint.io.study_file", "ConstraintSetting"),  # a study file's bounds
+        ("hardpoint.optim.constraints", "Constraint"),
+        ("hardpoint.optim.constraints", "ConstraintCheck"),
+        ("hardpoint.optim.constraints", "ConstraintSet"),
+        ("hardpoint.optim.robust_report", "ConstraintLimit"),  # a definition, not a result
+        ("hardpoint.report.results", "ConstraintView"),
+    ]
+    shape = tuple[ConstraintCheck, ...]
+    assert typing.get_type_hints(ConstraintSet.report)["return"] == shape
+    assert typing.get_type_hints(OptimizationResult.constraint_report)["return"] == shape
+    hints = typing.get_type_hints(OptimizationSummary)
+    assert hints["constraints_chosen"] == hints["constraints_baseline"] == shape
+    assert typing.get_type_hints(Evaluation)["constraints"] == tuple[shape, shape]
+    view = typing.get_type_hints(ConstraintView)
+    assert view["chosen"] is ConstraintCheck and view["baseline"] == ConstraintCheck | None
+
+
+def test_the_array_types_are_defined_once() -> None:
+    aliases = [(name, target.id) for name, tree in _modules() for node in tree.body
+               if isinstance(node, ast.Assign) for target in node.targets
+               if isinstance(target, ast.Name) and target.id.endswith("Array")]
+    assert sorted(aliases) == [("hardpoint.arrays", "BoolArray"),
+                               ("hardpoint.arrays", "FloatArray")]
+
+
 @pytest.mark.parametrize(("where", "function", "argument", "literal"), [
     ("hardpoint.tyre.wear", "wear_of_curves", "camber_mode", d.CamberMode),
     ("hardpoint.tyre.model", "TyreModel.wear", "camber_mode", d.CamberMode),

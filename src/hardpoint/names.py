@@ -269,9 +269,15 @@ GLOSSARY: dict[str, str] = {
              "(``[optimization]``, ``[travel]`` ...), written into one folder.",
     "stage": "One step of a study (sweep, wear, sensitivity, fit, optimize, compare, drive, "
              "analyses ...), with typed options and a typed run handed forward in memory.",
+    "constraint check": "One constraint judged on one design "
+                        "(:class:`hardpoint.optim.constraints.ConstraintCheck`: value, "
+                        "bounds, signed margin, the slack that decided it, met or not): the "
+                        "one shape of a constraint's outcome, from the evaluation to "
+                        "``summary.json``, the report and the design server.",
     "view": "A report's shape of a result (``VariableView``, ``ConstraintView``, "
             "``SensitivityView``), built from the documents and runs; the documents' rows are "
-            "``VariableChange`` and ``ConstraintCheck``.",
+            "``VariableChange`` and ``ConstraintCheck`` (a ``ConstraintView`` pairs the "
+            "chosen design's check with the baseline's).",
     "source, key": "What an ``InputError`` names: a file or the library's area (``optimisation``,"
                    " ``travel`` ...) and a key or field; the command line and the study loader "
                    "tell the library's fields as flags and study-file keys.",
