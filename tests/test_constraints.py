@@ -230,6 +230,19 @@ def test_bad_constraints_are_input_errors() -> None:
         Constraint("Cs", "Cs", lower=float("nan"))
     with pytest.raises(InputError, match="appears twice"):
         ConstraintSet((Constraint("Cs", "Cs", lower=0.0), Constraint("Cs", "Cx", lower=0.0)))
+    for bad in ("-4", True):  # a text or a flag is refused in words, not by a TypeError
+        with pytest.raises(InputError, match=r"constraint Cs: lower = .*: must be a finite"):
+            Constraint("Cs", "Cs", lower=bad)  # type: ignore[arg-type]
+
+
+def test_bounds_are_floats_whatever_number_they_were_given_as() -> None:
+    # a study file's `lower = 0` and a float give the same constraint and the same
+    # summary.json row (0.0, not 0)
+    c = Constraint("Cx", "Cx", lower=0, upper=np.int64(1))  # type: ignore[arg-type]
+    assert (type(c.lower), type(c.upper)) == (float, float)
+    assert c == Constraint("Cx", "Cx", 0.0, 1.0)
+    row = ConstraintSet((c,)).report({"Cx": np.array([0.5])})[0].to_dict()
+    assert json.dumps([row["lower"], row["upper"]]) == "[0.0, 1.0]"
 
 
 def test_configure_changes_removes_and_adds() -> None:

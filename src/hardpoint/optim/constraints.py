@@ -29,6 +29,7 @@ array([[-0.5, -0.5],
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
@@ -165,8 +166,12 @@ class Constraint(Bounded):
         _unit(self.terms)  # one unit per expression
         for key in ("lower", "upper", "scale"):
             value = getattr(self, key)
-            if value is not None and not math.isfinite(value):
+            if value is None:
+                continue
+            if isinstance(value, bool) or not isinstance(value, numbers.Real) \
+                    or not math.isfinite(value):
                 raise InputError(source, key, value, "must be a finite number")
+            object.__setattr__(self, key, float(value))  # one type, whatever the file gave
         if self.lower is None and self.upper is None:
             raise InputError(source, "lower/upper", None, "give at least one bound")
         if self.lower is not None and self.upper is not None and self.lower >= self.upper:
