@@ -60,6 +60,26 @@ def test_unseated_and_bottomed_ends_of_the_preset_spring(rover: Corner) -> None:
     assert len(result.notes) >= 2
 
 
+def test_the_assumed_free_length_is_the_rates_one_and_needs_a_spring_that_carries(
+        rover: Corner) -> None:
+    from hardpoint.analyses.rates import spring_model
+    from hardpoint.analyses.tyre_load import tyre_load
+
+    curves = sweep_batch(rover, np.stack([rover.points, rover.points]), TRAVEL,
+                         derivatives=True)
+    free = dataclasses.replace(rover, vehicle=dataclasses.replace(
+        rover.vehicle, spring_free_length_mm=None))
+    load = tyre_load(free, curves)
+    assert_allclose(load.free_length_mm, spring_model(free).free_length_mm, rtol=1e-9)
+    # a second design whose motion ratio at the design position is not positive: its spring
+    # cannot carry the corner, so it has no tyre load (not a load clipped at bottoming)
+    mr = np.array(curves.motion_ratio, copy=True)
+    mr[1] = -mr[1]
+    load = tyre_load(free, dataclasses.replace(curves, motion_ratio=mr))
+    assert np.isfinite(load.load_n[0]).all() and np.isnan(load.load_n[1]).all()
+    assert np.isnan(load.free_length_mm[1]) and not load.bottomed[1].any()
+
+
 @pytest.mark.filterwarnings("ignore::hardpoint.tyre.model.LargeDeflectionWarning")
 def test_w_load_is_the_stroke_mean_at_those_loads(rover: Corner) -> None:
     corner = _sized(rover)

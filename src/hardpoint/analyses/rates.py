@@ -37,7 +37,7 @@ from scipy.optimize import brentq
 
 from hardpoint.analyses.common import increasing_grid, solve_corner
 from hardpoint.arrays import FloatArray
-from hardpoint.corner import Corner
+from hardpoint.corner import Corner, Vehicle
 from hardpoint.errors import KinematicsError
 from hardpoint.kinematics.sweep import DEFAULT_TRAVEL_MM
 from hardpoint.modes import two_mass_frequencies_hz
@@ -130,6 +130,15 @@ def motion_ratio_and_slope(corner: Corner, travel_mm: npt.ArrayLike) -> tuple[
             np.where(nan, np.nan, -second), ok, failure)
 
 
+def static_preload_n(vehicle: Vehicle, design_motion_ratio: npt.ArrayLike) -> FloatArray:
+    """The spring force that carries the sprung mass at the design position,
+    ``m_s g / MR(0)``, N, for each motion ratio given (-); infinite for a zero one."""
+    with np.errstate(divide="ignore"):
+        return np.asarray(vehicle.sprung_mass_kg * vehicle.gravity_m_s2
+                          / np.asarray(design_motion_ratio, dtype=np.float64),
+                          dtype=np.float64)
+
+
 def spring_model(corner: Corner, design_motion_ratio: float | None = None) -> SpringModel:
     """The corner's spring: its rate, installed length and free length.
 
@@ -150,7 +159,7 @@ def spring_model(corner: Corner, design_motion_ratio: float | None = None) -> Sp
     if not design_motion_ratio > 0.0:
         raise KinematicsError(f"{corner.name}: motion ratio at the design position is "
                               f"{design_motion_ratio:.4g}: the spring cannot carry the corner")
-    preload = v.sprung_mass_kg * v.gravity_m_s2 / design_motion_ratio
+    preload = float(static_preload_n(v, design_motion_ratio))
     return SpringModel(k, design_length, design_length + preload / k, True)
 
 
@@ -252,7 +261,7 @@ def static_check(corner: Corner, spring: SpringModel, travel: FloatArray,
     v = corner.vehicle
     load = v.sprung_mass_kg * v.gravity_m_s2
     mr0 = float(motion_ratio_and_slope(corner, [0.0])[1][0])
-    required = load / mr0
+    required = float(static_preload_n(v, mr0))
     excess = wheel_force - load
     static = math.nan
     note = ""
@@ -334,4 +343,4 @@ def rates(corner: Corner, travel_mm: npt.ArrayLike | None = None) -> Rates:
 
 
 __all__ = ["Rates", "SpringModel", "StaticCheck", "motion_ratio_and_slope", "rates",
-           "spring_model", "two_mass_frequencies_hz"]
+           "spring_model", "static_preload_n", "two_mass_frequencies_hz"]

@@ -33,7 +33,7 @@ from typing import ClassVar
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from hardpoint.analyses.rates import motion_ratio_and_slope
+from hardpoint.analyses.rates import motion_ratio_and_slope, static_preload_n
 from hardpoint.corner import Corner
 from hardpoint.errors import InputError, KinematicsError
 from hardpoint.io.codec import Coded, inline
@@ -164,7 +164,7 @@ def _design(corner: Corner) -> _Corner:
                               f"{mr[0]:.4g}: the spring cannot carry the corner")
     v = corner.vehicle
     return _Corner(float(length[0]), float(mr[0]), float(slope[0]),
-                   v.sprung_mass_kg * v.gravity_m_s2 / float(mr[0]),
+                   float(static_preload_n(v, mr[0])),
                    corner.tyre.radial_stiffness_n_per_m, tyre_damping_n_s_per_m(corner)[0],
                    v.sprung_mass_kg, v.unsprung_mass_kg)
 

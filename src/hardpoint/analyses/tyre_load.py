@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from hardpoint.analyses.rates import static_preload_n
 from hardpoint.arrays import BoolArray, FloatArray
 from hardpoint.corner import Corner
 from hardpoint.kinematics.sweep import Sweep, sweep_batch
@@ -81,8 +82,9 @@ def tyre_load(corner: Corner, curves: Sweep) -> TyreLoad:
     else:
         mr0 = np.array([np.interp(0.0, travel, row) for row in mr])
         l0 = np.array([np.interp(0.0, travel, row) for row in length])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            free = l0 + v.sprung_mass_kg * v.gravity_m_s2 / (k * mr0)
+        # as rates.spring_model: a spring whose motion ratio at the design position is not
+        # positive cannot carry the corner, and such a design has no tyre load (NaN)
+        free = np.where(mr0 > 0.0, l0 + static_preload_n(v, mr0) / k, np.nan)
     compression = free[:, None] - length
     unseated = compression < 0.0
     load = mr * k * np.maximum(compression, 0.0) + v.unsprung_mass_kg * v.gravity_m_s2
