@@ -19,11 +19,11 @@ from hardpoint.analyses.suite import (
 from hardpoint.analyses.summary import AnalysesSummary
 from hardpoint.corner import Corner
 from hardpoint.io.files import atomic_path
+from hardpoint.io.study_folder import StudyFolder
 from hardpoint.pipeline.options import AnalysesOptions
 from hardpoint.plotting import save
 from hardpoint.plotting.analyses import anti_figure, rates_figure, roll_figure, steer_figure
 
-ANALYSES_LABELS = ("baseline", "chosen")
 """The design labels of a study's analyses (file names ``<label>_<analysis>.csv``)."""
 
 SUMMARY_FILE = "summary.json"
@@ -64,7 +64,7 @@ def run_analyses(corner: Corner, chosen: Corner, options: AnalysesOptions,
     (e.g. no wheelbase) is left out of its CSVs and figures and named in the summary."""
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
-    labels = list(ANALYSES_LABELS)
+    labels = list(StudyFolder.DESIGNS)
     results = standard_analyses([corner, chosen], AnalysisSettings(axle=options.axle))
     files: list[Path] = []
     for result, label in zip(results, labels, strict=True):
@@ -97,5 +97,5 @@ ANALYSIS_VEHICLE_KEYS = ("unsprung_mass_kg", "wheelbase_mm", "cg_height_mm",
                          "spring_free_length_mm")
 """The ``[vehicle]`` values the standard analyses use beyond the corner's geometry."""
 
-__all__ = ["ANALYSES_LABELS", "ANALYSIS_VEHICLE_KEYS", "SUMMARY_FILE", "AnalysesRun",
+__all__ = ["ANALYSIS_VEHICLE_KEYS", "SUMMARY_FILE", "AnalysesRun",
            "run_analyses"]

@@ -15,10 +15,10 @@ import pandas as pd
 from hardpoint.analyses.envelope import Envelope, envelope
 from hardpoint.corner import Corner
 from hardpoint.io.files import atomic_path
+from hardpoint.io.study_folder import StudyFolder
 from hardpoint.plotting import save
 from hardpoint.plotting.envelope import tyre_load_figure
 
-LABELS = ("baseline", "chosen")
 WEAR_FILE = "loaded_wear.json"
 FIGURE = "tyre_load.png"
 
@@ -50,9 +50,9 @@ def run_envelope(corner: Corner, chosen: Corner, travel_mm: npt.ArrayLike,
     ``W_load``; write the documents, the curves and the figure into ``out``."""
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
-    result = envelope([corner, chosen], LABELS, travel_mm)
+    result = envelope([corner, chosen], StudyFolder.DESIGNS, travel_mm)
     files = [result.rates_reports[label].save(folder / f"rates_{label}.json")
-             for label in LABELS]
+             for label in StudyFolder.DESIGNS]
     with atomic_path(folder / "loaded_wear.csv") as tmp:
         curves_table(result).to_csv(tmp, index=False, float_format="%.10g")
     files.append(folder / "loaded_wear.csv")
@@ -62,4 +62,4 @@ def run_envelope(corner: Corner, chosen: Corner, travel_mm: npt.ArrayLike,
     return EnvelopeRun(result, tuple(files))
 
 
-__all__ = ["FIGURE", "LABELS", "WEAR_FILE", "EnvelopeRun", "curves_table", "run_envelope"]
+__all__ = ["FIGURE", "WEAR_FILE", "EnvelopeRun", "curves_table", "run_envelope"]
