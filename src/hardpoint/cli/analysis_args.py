@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from hardpoint.cli.common import corner_from_args
+from hardpoint.io.files import write_csv
 
 if TYPE_CHECKING:  # the numerical libraries load when a command runs, not for --help
     import numpy as np
@@ -50,23 +51,16 @@ def parse_range(spec: str, option: str, unit: str) -> np.ndarray:
     return parse(spec, option, unit, example="-6:6:121")
 
 
-def write_csv(table, path: Path) -> None:  # type: ignore[no-untyped-def]
-    """Write a pandas table atomically, as ``sweep.csv`` is written."""
-    from hardpoint.io.files import atomic_path
-
-    with atomic_path(path) as tmp:
-        table.to_csv(tmp, index=False, float_format="%.10g")
-
-
 def write_outputs(table, figure, out: Path, name: str) -> str:  # type: ignore[no-untyped-def]
-    """Write ``out/<name>.csv`` (the pandas ``table``, as :func:`write_csv`) and
+    """Write ``out/<name>.csv`` (the pandas ``table``, as
+    :func:`hardpoint.io.files.write_csv`) and
     ``out/<name>.png`` (the matplotlib ``figure``); returns the line naming both, which
     the command prints last."""
     from hardpoint.plotting import save
 
     out.mkdir(parents=True, exist_ok=True)
     csv, png = out / f"{name}.csv", out / f"{name}.png"
-    write_csv(table, csv)
+    write_csv(csv, table)
     save(figure, png)
     return f"wrote {csv} and {png}"
 

@@ -7,9 +7,10 @@ import math
 import sys
 from pathlib import Path
 
-from hardpoint.cli.analysis_args import corner_and_source, write_csv
+from hardpoint.cli.analysis_args import corner_and_source
 from hardpoint.cli.common import add_corner_args, add_out_arg
 from hardpoint.errors import InputError
+from hardpoint.io.files import write_csv
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -71,8 +72,8 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     ComplianceDocument.of(result).save(out / "compliance.json")
-    write_csv(result.to_pandas(), out / "compliance.csv")
-    write_csv(result.forces_table(), out / "compliance_forces.csv")
+    write_csv(out / "compliance.csv", result.to_pandas())
+    write_csv(out / "compliance_forces.csv", result.forces_table())
     save(compliance_figure(result), out / "compliance.png")
     print(f"{corner.name} at travel {args.travel:+g} mm; joints: {joints.source}")
     if joints.assumption:

@@ -129,13 +129,13 @@ def _tolerances(args: argparse.Namespace, file_tolerances: Tolerances | None
 
 def write_outputs(result: ToleranceResult, out: Path) -> None:
     """Write the CSV, JSON and figures of a study into the folder ``out``."""
-    from hardpoint.io.files import atomic_path, write_text
+    from hardpoint.io.files import write_csv, write_text
     from hardpoint.plotting import save
     from hardpoint.plotting.tolerance import band_figure, contribution_figure, histogram_figure
 
     out.mkdir(parents=True, exist_ok=True)
-    with atomic_path(out / "tolerance.csv") as tmp:
-        result.table().to_csv(tmp, index=False)  # shortest exact repr of each float
+    # the shortest exact text of each float
+    write_csv(out / "tolerance.csv", result.table(), float_format=None)
     write_text(out / "tolerance.json",
                json.dumps(result.summary(), indent=2, allow_nan=False) + "\n")
     save(band_figure(result), out / "bands.png")

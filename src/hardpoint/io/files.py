@@ -14,9 +14,12 @@ import tempfile
 import tomllib
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hardpoint.errors import InputError
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def _umask() -> int:
@@ -162,6 +165,16 @@ def parse_json_document(text: str, source: str, kind: str,
                          f"this hardpoint reads version {version} of {kind!r} documents; "
                          "write the file again with this version")
     return data
+
+
+def write_csv(path: str | os.PathLike[str], table: pd.DataFrame, *,
+              float_format: str | None = "%.10g") -> Path:
+    """Write a pandas table atomically, without its index: each float as ``float_format``
+    (None: the shortest text that reads back exactly). Returns the path."""
+    target = Path(path)
+    with atomic_path(target) as tmp:
+        table.to_csv(tmp, index=False, float_format=float_format)
+    return target
 
 
 def write_json(path: str | os.PathLike[str], data: Any) -> Path:

@@ -18,7 +18,7 @@ from hardpoint.analyses.suite import (
 )
 from hardpoint.analyses.summary import AnalysesSummary
 from hardpoint.corner import Corner
-from hardpoint.io.files import atomic_path
+from hardpoint.io.files import write_csv
 from hardpoint.io.study_folder import StudyFolder
 from hardpoint.pipeline.options import AnalysesOptions
 from hardpoint.plotting import save
@@ -73,8 +73,7 @@ def run_analyses(corner: Corner, chosen: Corner, options: AnalysesOptions,
             if analysis is None:
                 continue
             path = folder / f"{label}_{stem}.csv"
-            with atomic_path(path) as tmp:
-                analysis.to_pandas().to_csv(tmp, index=False, float_format="%.8g")
+            write_csv(path, analysis.to_pandas(), float_format="%.8g")
             files.append(path)
     for stem, attr, draw in _FIGURES:
         ran = [(getattr(r, attr), label) for r, label in zip(results, labels, strict=True)

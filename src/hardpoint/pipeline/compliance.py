@@ -14,7 +14,7 @@ from pathlib import Path
 
 from hardpoint.analyses.compliance import ComplianceDocument, ComplianceResult, Loads, compliance
 from hardpoint.corner import Corner
-from hardpoint.io.files import atomic_path
+from hardpoint.io.files import write_csv
 from hardpoint.joints import JointSet
 from hardpoint.plotting import save
 from hardpoint.plotting.compliance import compliance_figure
@@ -46,11 +46,6 @@ class ComplianceRun:
         return self.results[self.labels.index(label)]
 
 
-def _write_csv(table, path: Path) -> None:  # type: ignore[no-untyped-def]
-    with atomic_path(path) as tmp:
-        table.to_csv(tmp, index=False, float_format="%.10g")
-
-
 def run_compliance(designs: Sequence[tuple[str, Corner]], joints_for: JointsFor,
                    out: Path, *, travel_mm: float = 0.0,
                    loads: Loads | None = None) -> ComplianceRun:
@@ -69,8 +64,8 @@ def run_compliance(designs: Sequence[tuple[str, Corner]], joints_for: JointsFor,
         results.append(result)
         stem = out / f"{label}_compliance"
         files.append(ComplianceDocument.of(result).save(stem.with_suffix(".json")))
-        _write_csv(result.to_pandas(), stem.with_suffix(".csv"))
-        _write_csv(result.forces_table(), out / f"{label}_compliance_forces.csv")
+        write_csv(stem.with_suffix(".csv"), result.to_pandas())
+        write_csv(out / f"{label}_compliance_forces.csv", result.forces_table())
         save(compliance_figure(result), stem.with_suffix(".png"))
         files += [stem.with_suffix(".csv"), out / f"{label}_compliance_forces.csv",
                   stem.with_suffix(".png")]

@@ -21,7 +21,7 @@ from hardpoint.drive.simulation import Drive, drive, wheel_width_m
 from hardpoint.drive.wear_report import DriveWearReport
 from hardpoint.errors import InputError
 from hardpoint.executor import Executor
-from hardpoint.io.files import atomic_path
+from hardpoint.io.files import write_csv
 from hardpoint.io.study_file import DriveSettings
 from hardpoint.kinematics.sweep import sweep
 from hardpoint.pipeline.options import DriveOptions, DriveWearOptions
@@ -95,8 +95,7 @@ def _csv(d: Drive, path: Path) -> int:
     frame = pd.DataFrame({k: h[k][::stride] for k in (
         "time_s", "distance_m", "road_mm", "body_mm", "wheel_mm", "travel_mm", "tyre_load_n",
         "body_acc_m_s2", "camber_deg", "toe_deg", "slip_deg", "wear_per_m_j")})
-    with atomic_path(path) as tmp:
-        frame.to_csv(tmp, index=False, float_format="%.8g")
+    write_csv(path, frame, float_format="%.8g")
     return len(frame)
 
 

@@ -14,7 +14,7 @@ import pandas as pd
 
 from hardpoint.analyses.envelope import Envelope, envelope
 from hardpoint.corner import Corner
-from hardpoint.io.files import atomic_path
+from hardpoint.io.files import write_csv
 from hardpoint.io.study_folder import StudyFolder
 from hardpoint.plotting import save
 from hardpoint.plotting.envelope import tyre_load_figure
@@ -53,9 +53,7 @@ def run_envelope(corner: Corner, chosen: Corner, travel_mm: npt.ArrayLike,
     result = envelope([corner, chosen], StudyFolder.DESIGNS, travel_mm)
     files = [result.rates_reports[label].save(folder / f"rates_{label}.json")
              for label in StudyFolder.DESIGNS]
-    with atomic_path(folder / "loaded_wear.csv") as tmp:
-        curves_table(result).to_csv(tmp, index=False, float_format="%.10g")
-    files.append(folder / "loaded_wear.csv")
+    files.append(write_csv(folder / "loaded_wear.csv", curves_table(result)))
     save(tyre_load_figure(result.curves, corner.vehicle.corner_load_n), folder / FIGURE)
     files.append(folder / FIGURE)
     files.append(result.wear.save(folder / WEAR_FILE))

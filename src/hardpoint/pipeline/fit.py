@@ -13,7 +13,7 @@ from hardpoint.doe.design_variables import DesignSpace, KinematicEvaluator
 from hardpoint.doe.fit_report import FitReport
 from hardpoint.doe.surrogate import PoorFitWarning, SurfaceFit, fit_surfaces, n_terms
 from hardpoint.executor import Executor
-from hardpoint.io.files import atomic_path
+from hardpoint.io.files import write_csv
 from hardpoint.pipeline.options import FitOptions
 from hardpoint.pipeline.sensitivity import (
     Log,
@@ -105,8 +105,7 @@ def run_fit(corner: Corner, options: FitOptions, out: str | Path, *, log: Log = 
     failures = failure_lines(evaluator, fit.X_train.shape[0] + fit.X_test.shape[0], "samples")
     report = FitReport.of(surfaces)
     folder.mkdir(parents=True, exist_ok=True)
-    with atomic_path(folder / "coefficients.csv") as tmp:
-        surfaces.coefficient_table().to_csv(tmp, index=False, float_format="%.10g")
+    write_csv(folder / "coefficients.csv", surfaces.coefficient_table())
     report.save(folder / "fit_statistics.json")
     surfaces.save(folder / "surfaces.json")
     plots = []

@@ -23,7 +23,7 @@ from hardpoint.errors import InputError
 from hardpoint.executor import Executor
 from hardpoint.io import write_beside
 from hardpoint.io.corner_file import dump
-from hardpoint.io.files import atomic_path
+from hardpoint.io.files import write_csv
 from hardpoint.kinematics.sweep import Sweep, sweep
 from hardpoint.names import RESPONSES
 from hardpoint.optim.build_ready import build_ready, delivered_result, tolerances_of
@@ -407,8 +407,8 @@ def run_optimize(corner: Corner, options: OptimizeOptions, out: str | Path, *,
     # the Pareto set is the search's (pareto.csv), not counting the delivered design
     summary = replace(summary, pareto_designs=len(result.X),
                       pareto_feasible=int(result.feasible.sum()))
-    with atomic_path(folder / "pareto.csv") as tmp:
-        result.to_frame().to_csv(tmp, index=False)  # shortest exact repr of each float
+    # the shortest exact text of each float
+    write_csv(folder / "pareto.csv", result.to_frame(), float_format=None)
     dump(chosen, folder / "chosen.toml")
     write_beside(folder / "chosen.toml", ".sub")  # the same design as an ADAMS/Car subsystem
     summary.save(folder / "summary.json")

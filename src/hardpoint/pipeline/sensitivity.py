@@ -16,7 +16,7 @@ from hardpoint.doe.sensitivity import (
     select,
 )
 from hardpoint.executor import Executor
-from hardpoint.io.files import atomic_path
+from hardpoint.io.files import write_csv
 from hardpoint.pipeline.options import SCREEN_BY, SensitivityOptions, SpaceOptions, Travel
 from hardpoint.plotting import draw_and_save
 from hardpoint.plotting.sensitivity import share_bar_chart
@@ -117,11 +117,9 @@ def run_sensitivity(corner: Corner, options: SensitivityOptions, out: str | Path
     space = options.space.space(corner)
     result, selection, evaluator = analyse_and_select(corner, space, options, executor)
     folder.mkdir(parents=True, exist_ok=True)
-    with atomic_path(folder / "sensitivity.csv") as tmp:
-        # every share as it is (the shortest exact text), so the table reads back the same
-        result.table(selection.variables).to_csv(tmp, index=False)
-    with atomic_path(folder / "indices.csv") as tmp:
-        result.index_table().to_csv(tmp, index=False, float_format="%.10g")
+    # every share as it is (the shortest exact text), so the table reads back the same
+    write_csv(folder / "sensitivity.csv", result.table(selection.variables), float_format=None)
+    write_csv(folder / "indices.csv", result.index_table())
     selection.save(folder / "selection.json")
     charts = []
     for response in result.responses:

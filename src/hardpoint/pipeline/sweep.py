@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from hardpoint.corner import Corner
-from hardpoint.io.files import atomic_path
+from hardpoint.io.files import write_csv
 from hardpoint.kinematics.sweep import Sweep, sweep
 from hardpoint.pipeline.options import SweepOptions
 from hardpoint.plotting import save
@@ -30,7 +30,6 @@ def run_sweep(corner: Corner, options: SweepOptions, out: str | Path) -> SweepRu
     folder = Path(out)
     result = sweep(corner, options.travel.samples_mm(), rack_mm=options.rack_mm)
     folder.mkdir(parents=True, exist_ok=True)
-    with atomic_path(folder / "sweep.csv") as tmp:
-        result.to_pandas().to_csv(tmp, index=False, float_format="%.10g")
+    write_csv(folder / "sweep.csv", result.to_pandas())
     save(alignment_figure([result], [corner.name]), folder / "sweep.png")
     return SweepRun(corner, result, tuple(folder / n for n in SWEEP_FILES))

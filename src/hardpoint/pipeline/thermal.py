@@ -15,7 +15,7 @@ import numpy.typing as npt
 
 from hardpoint.arrays import FloatArray
 from hardpoint.corner import Corner, Materials
-from hardpoint.io.files import atomic_path
+from hardpoint.io.files import write_csv
 from hardpoint.kinematics.sweep import Sweep, sweep
 from hardpoint.kinematics.thermal import expanded_corner
 from hardpoint.optim.constraints import DEFAULT_SLACK, ConstraintSet, Slack
@@ -143,8 +143,7 @@ def run_thermal(corner: Corner, constraints: ConstraintSet, out: str | Path,
     sweeps = thermal_sweeps(corner, kernel.travel_mm)
     run = ThermalRun(result, sweeps, tuple(folder / n for n in THERMAL_FILES))
     result.save(folder / "thermal.json")
-    with atomic_path(folder / "thermal.csv") as tmp:
-        run.to_pandas().to_csv(tmp, index=False, float_format="%.10g")
+    write_csv(folder / "thermal.csv", run.to_pandas())
     title = (f"{corner.name}: aligned at {result.state('reference').temperature_c:+g} °C, "
              "not re-aligned")
     save(thermal_figure(sweeps, [s.temperature_c for s in result.states],

@@ -14,7 +14,7 @@ import pandas as pd
 
 from hardpoint.corner import Corner
 from hardpoint.defaults import CamberMode
-from hardpoint.io.files import atomic_path
+from hardpoint.io.files import write_csv
 from hardpoint.kinematics.sweep import sweep
 from hardpoint.palette import Series, series
 from hardpoint.pipeline.options import WearOptions
@@ -90,13 +90,11 @@ def run_wear(corner: Corner, options: WearOptions, out: str | Path,
         other=None if comparison is None else CornerWear.of(comparison.after))
 
     folder.mkdir(parents=True, exist_ok=True)
-    with atomic_path(folder / "wear.csv") as tmp:
-        result.to_pandas().to_csv(tmp, index=False, float_format="%.10g")
+    write_csv(folder / "wear.csv", result.to_pandas())
     names = list(WEAR_FILES)
     if comparison is not None:
-        with atomic_path(folder / "wear_compare.csv") as tmp:
-            pd.DataFrame([r.to_dict() for r in comparison.rows]).to_csv(
-                tmp, index=False, float_format="%.10g")
+        write_csv(folder / "wear_compare.csv",
+                  pd.DataFrame([r.to_dict() for r in comparison.rows]))
         names.append("wear_compare.csv")
     report.save(folder / "wear.json")
     modes: list[CamberMode] = [options.camber_mode] if options.camber_mode == "parts" else [
