@@ -296,10 +296,9 @@ def _known_wear(stage: Stage, chosen: OptimizeRun) -> WearComparison | None:
     return chosen.wear if same else None
 
 
-def _run_stage(stage: Stage, settings: StudySettings, folder: StudyFolder,
+def _run_stage(stage: Stage, settings: StudySettings, corner: Corner, folder: StudyFolder,
                runs: dict[str, Any], log: Log, executor: Executor | None,
                on_generation: Callable[[GenerationRecord], None] | None = None) -> Any:
-    corner = settings.corner()
     where = folder.stage(stage.folder)
     o = _with_inputs(stage.options, runs)
     optimised = runs.get(settings.chosen_stage)
@@ -468,13 +467,14 @@ def _run_stages(settings: StudySettings, folder: Path, stages: Sequence[Stage], 
     started = time.perf_counter()
     times: list[tuple[str, float]] = []
     runs: dict[str, Any] = {}
+    corner = settings.corner()  # read once: every stage studies the same corner
     for k, stage in enumerate(stages, start=1):
         if on_stage is not None:
             on_stage(k, n, stage)
         t0 = time.perf_counter()
         try:
-            runs[stage.folder] = _run_stage(stage, settings, where, runs, log, executor,
-                                            on_generation)
+            runs[stage.folder] = _run_stage(stage, settings, corner, where, runs, log,
+                                            executor, on_generation)
         except HardpointError as exc:
             raise HardpointError(f"stage {k}/{n} ({stage.title}): {exc}") from exc
         seconds = time.perf_counter() - t0
